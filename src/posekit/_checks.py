@@ -1,0 +1,167 @@
+"""Argument coercion and validation shared by every posekit function.
+
+Every public function turns its array arguments into floating NumPy arrays through
+:func:`as_real` (or :func:`as_shaped`), so that bad input fails in one place, with one
+style of message: the argument's name, what was expected and what was given.
+
+Floating inputs keep their precision (float32 stays float32); integers become float64.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.floating[Any]]
+
+#: Python and NumPy scalar types that single-pose fast paths accept as they are.
+FAST_SCALARS = frozenset({float, int, np.float64})
+
+_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
+
+
+def _shape_str(shape: tuple[int, ...]) -> str:
+    return "(" + ", ".join(str(n) for n in shape) + ("," if len(shape) == 1 else "") + ")"
+
+
+def describe(x: object) -> str:
+    """Name the type of ``x`` for an error message."""
+    return type(x).__name__
+
+
+def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
+    """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not made of real numbers (strings, objects, complex, booleans).
+    ValueError
+        If an element is NaN or infinite.
+    """
+    if type(x) is np.ndarray:
+        a = x
+    else:
+        try:
+            a = np.asarray(x)
+        except (ValueError, TypeError) as exc:
+            raise TypeError(
+                f"{name}: expected real numbers, got {describe(x)} that NumPy cannot read "
+                f"as an array ({exc})"
+            ) from None
+    kind = a.dtype.kind
+    if kind == "f":
+        if a.dtype != np.float32 and a.dtype != np.float64:
+            a = a.astype(np.float64)
+    elif kind in "iu":
+        a = a.astype(np.float64)
+    else:
+        what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes"}.get(
+            kind, f"{describe(x)} of dtype {a.dtype}"
+        )
+        raise TypeError(f"{name}: expected real numbers, got {what}")
+    if finite and not np.isfinite(a).all():
+        bad = np.argwhere(~np.isfinite(a))
+        where = "" if a.ndim == 0 else f" at index {tuple(int(i) for i in bad[0])}"
+        raise ValueError(f"{name}: expected finite numbers, got NaN or infinity{where}")
+    return a
+
+
+def as_shaped(
+    x: object, name: str, trailing: tuple[int, ...], alt: str = "", finite: bool = True
+) -> FloatArray:
+    """Convert ``x`` with :func:`as_real` and require the trailing shape ``trailing``.
+
+    ``alt`` names an alternative accepted shape for the message only.
+    """
+    a = as_real(x, name, finite)
+    k = len(trailing)
+    if a.shape[a.ndim - k :] != trailing or a.ndim < k:
+        expected = "(..., " + ", ".join(str(n) for n in trailing) + ")"
+        if alt:
+            expected += " or " + alt
+        raise ValueError(f"{name}: expected shape {expected}, got shape {_shape_str(a.shape)}")
+    return a
+
+
+def as_rotation_part(x: object, name: str) -> FloatArray:
+    """The rotation part of a stack of 3x3 rotations or 4x4 transforms, as ``(..., 3, 3)``."""
+    a = as_real(x, name)
+    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        return a
+    if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        return a[..., :3, :3]
+    raise ValueError(
+        f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {_shape_str(a.shape)}"
+    )
+
+
+def unit_factor(unit: object) -> float:
+    """Radians per ``unit``: 1 for ``"rad"``, pi/180 for ``"deg"``."""
+    try:
+        return _UNITS[unit]  # type: ignore[index]
+    except (KeyError, TypeError):
+        raise ValueError(f"unit: expected 'rad' or 'deg', got {unit!r}") from None
+
+
+def choice(value: object, name: str, allowed: tuple[str, ...]) -> str:
+    """Require ``value`` to be one of the strings ``allowed``."""
+    if isinstance(value, str) and value in allowed:
+        return value
+    options = ", ".join(repr(a) for a in allowed)
+    raise ValueError(f"{name}: expected one of {options}, got {value!r}")
+
+
+def finite_scalar(value: float, name: str) -> float:
+    """Return ``float(value)``, raising ``ValueError`` for NaN or infinity."""
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: expected a finite number, got {v}")
+    return v
+
+
+def three(args: tuple[object, ...], names: tuple[str, str, str]) -> tuple[FloatArray, ...]:
+    """Three angles given as ``f(a, b, c)`` or ``f(angles)``, as three broadcast arrays.
+
+    Raises
+    ------
+    TypeError
+        If the number of positional arguments is neither 1 nor 3.
+    ValueError
+        If a single argument does not have trailing dimension 3, or the three do not
+        broadcast.
+    """
+    if len(args) == 1:
+        a = as_shaped(args[0], "angles", (3,))
+        return a[..., 0], a[..., 1], a[..., 2]
+    if len(args) == 3:
+        arrays = [as_real(v, n) for v, n in zip(args, names, strict=True)]
+        try:
+            b = np.broadcast_arrays(*arrays)
+        except ValueError:
+            shapes = ", ".join(
+                f"{n} {_shape_str(a.shape)}" for n, a in zip(names, arrays, strict=True)
+            )
+            raise ValueError(f"{', '.join(names)}: shapes do not broadcast: {shapes}") from None
+        dtype = np.result_type(*arrays)
+        return tuple(x.astype(dtype, copy=False) for x in b)
+    raise TypeError(
+        f"expected three angles ({', '.join(names)}) or one (..., 3) array, "
+        f"got {len(args)} positional arguments"
+    )
+
+
+def broadcast_shapes(
+    a: tuple[int, ...], b: tuple[int, ...], names: tuple[str, str]
+) -> tuple[int, ...]:
+    """``np.broadcast_shapes`` with an error that names both arguments."""
+    try:
+        return np.broadcast_shapes(a, b)
+    except ValueError:
+        raise ValueError(
+            f"{names[0]} and {names[1]}: batch shapes {_shape_str(a)} and {_shape_str(b)} "
+            "do not broadcast"
+        ) from None

@@ -1,0 +1,1 @@
+"""The functional toolbox on arrays, one module per representation."""

@@ -1,0 +1,423 @@
+"""Three-angle representations: ZYZ Euler angles and every Euler/Cardan sequence.
+
+Glossary
+--------
+ZYZ Euler angles (the toolbox's ``eul``)
+    ``eul2r(φ, θ, ψ) = Rz(φ) Ry(θ) Rz(ψ)``; :func:`tr2eul` returns ``θ ∈ [0, π]`` (or
+    ``[-π, 0]`` with ``flip=True``) and ``φ, ψ ∈ (-π, π]``.
+sequence
+    Three axis letters, scipy's rule: uppercase is intrinsic (``"ZYX"``:
+    ``Rz(a) Ry(b) Rx(c)``), lowercase extrinsic (``"xyz"``: ``Rz(c) Ry(b) Rx(a)``). Proper
+    Euler sequences repeat the first axis (``"ZYZ"``), Tait-Bryan (Cardan) ones use all three.
+gimbal lock
+    The middle angle at 0 or π (proper) or ±π/2 (Tait-Bryan), where only the sum or the
+    difference of the outer angles is determined. posekit then sets the *first* angle to 0
+    and gives the other the whole rotation, so that the matrix is reproduced exactly.
+
+Method
+------
+Every sequence is reduced to one of two canonical ones, ZYZ or XYZ, by a signed permutation
+of the axes (a proper rotation P with ``P R Pᵀ`` canonical). Angles are read by extracting
+the outer angle that is kept, *undoing* it, and reading the last one from the remainder, so
+that no angle is read from entries that vanish near gimbal lock; the middle angle comes
+from ``atan2`` of two well-conditioned entries, never from ``acos`` or ``asin``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+from .._checks import FAST_SCALARS, FloatArray, as_rotation_part, choice, three, unit_factor
+from ._ops import PI, ArrayOps, Ops, ScalarOps, assemble, entries, single_entries, stack_last
+from ._ops import wrap_pi as _wrap
+from .rotations import hom_entries
+
+__all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+_ZERO3 = (0.0, 0.0, 0.0)
+
+
+# -- the two canonical sequences, written once for floats and arrays ------------------
+
+
+def _zyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
+    """Entries of ``Rz(a) Ry(b) Rz(c)``."""
+    cc = c1 * c2
+    sc = s1 * c2
+    return (
+        *(cc * c3 - s1 * s3, -cc * s3 - s1 * c3, c1 * s2),
+        *(sc * c3 + c1 * s3, -sc * s3 + c1 * c3, s1 * s2),
+        *(-s2 * c3, s2 * s3, c2),
+    )
+
+
+def _xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
+    """Entries of ``Rx(a) Ry(b) Rz(c)``."""
+    cs = c1 * s2
+    ss = s1 * s2
+    return (
+        *(c2 * c3, -c2 * s3, s2),
+        *(c1 * s3 + ss * c3, c1 * c3 - ss * s3, -s1 * c2),
+        *(s1 * s3 - cs * c3, s1 * c3 + cs * s3, c1 * c2),
+    )
+
+
+def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+    """Angles of ``Rz(a) Ry(b) Rz(c)``, b in [0, pi]; at lock a = 0 (or c = 0)."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    if not zero_last:
+        sb = xp.hypot(r13, r23)
+        sing = sb <= tol
+        a = xp.where(sing, 0.0, xp.atan2(r23, r13))
+        ca, sa = xp.cos(a), xp.sin(a)
+        c = xp.atan2(ca * r21 - sa * r11, ca * r22 - sa * r12)
+    else:
+        sb = xp.hypot(r31, r32)
+        sing = sb <= tol
+        c = xp.where(sing, 0.0, xp.atan2(r32, -r31))
+        cc, sc = xp.cos(c), xp.sin(c)
+        a = xp.atan2(-(sc * r11 + cc * r12), sc * r21 + cc * r22)
+    return _wrap(a, xp), xp.atan2(sb, r33), _wrap(c, xp)
+
+
+def _xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+    """Angles of ``Rx(a) Ry(b) Rz(c)``, b in [-pi/2, pi/2]; at lock a = 0 (or c = 0)."""
+    r11, r12, r13, r21, r22, _, r31, r32, r33 = r
+    if not zero_last:
+        cb = xp.hypot(r[5], r33)
+        sing = cb <= tol
+        a = xp.where(sing, 0.0, xp.atan2(-r[5], r33))
+        ca, sa = xp.cos(a), xp.sin(a)
+        c = xp.atan2(ca * r21 + sa * r31, ca * r22 + sa * r32)
+    else:
+        cb = xp.hypot(r11, r12)
+        sing = cb <= tol
+        c = xp.where(sing, 0.0, xp.atan2(-r12, r11))
+        cc, sc = xp.cos(c), xp.sin(c)
+        a = xp.atan2(sc * r31 + cc * r32, sc * r21 + cc * r22)
+    return _wrap(a, xp), xp.atan2(r13, cb), _wrap(c, xp)
+
+
+# -- reduction of any sequence to a canonical one -------------------------------------
+
+
+class _Plan:
+    """How an intrinsic sequence maps onto ZYZ or XYZ by a signed axis permutation."""
+
+    def __init__(self, seq: str) -> None:
+        i, j, k = (_AXES[ch] for ch in seq.lower())
+        self.proper = i == k
+        perm = (3 - i - j, j, i) if self.proper else (i, j, k)
+        parity = 1 if perm in ((0, 1, 2), (1, 2, 0), (2, 0, 1)) else -1
+        signs = (parity, 1, 1) if self.proper else (1, 1, parity)
+        self.third = 1 if self.proper else parity
+        self.identity = perm == (0, 1, 2)
+        self.read = tuple(
+            (3 * perm[r] + perm[s], signs[r] * signs[s]) for r in range(3) for s in range(3)
+        )
+        write: list[tuple[int, int]] = [(0, 1)] * 9
+        for idx, (src, sign) in enumerate(self.read):
+            write[src] = (idx, sign)
+        self.write = tuple(write)
+        self.entries = _zyz_entries if self.proper else _xyz_entries
+        self.angles = _zyz_angles if self.proper else _xyz_angles
+
+    def matrix(self, a: Any, b: Any, c: Any, xp: Ops) -> tuple[Any, ...]:
+        if self.third < 0:
+            c = -c
+        e = self.entries(xp.cos(a), xp.sin(a), xp.cos(b), xp.sin(b), xp.cos(c), xp.sin(c))
+        if self.identity:
+            return e
+        return tuple(e[i] if s > 0 else -e[i] for i, s in self.write)
+
+    def extract(self, r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+        if not self.identity:
+            r = [r[i] if s > 0 else -r[i] for i, s in self.read]
+        a, b, c = self.angles(r, zero_last, tol, xp)
+        if self.third < 0:
+            c = _wrap(0.0 - c, xp)
+        return a, b, c
+
+
+@cache
+def plan(seq: str) -> tuple[_Plan, bool]:
+    """The plan of a sequence string and whether its angle order is reversed (extrinsic)."""
+    ok = (
+        isinstance(seq, str)
+        and len(seq) == 3
+        and (seq.isupper() or seq.islower())
+        and all(ch in "xyz" for ch in seq.lower())
+        and seq[0] != seq[1]
+        and seq[1] != seq[2]
+    )
+    if not ok:
+        raise ValueError(
+            "seq: expected three axis letters from 'xyz', all uppercase (intrinsic) or all "
+            f"lowercase (extrinsic), no axis twice in a row, got {seq!r}"
+        )
+    if seq.isupper():
+        return _Plan(seq), False
+    return _Plan(seq[::-1].upper()), True
+
+
+def checked_plan(seq: object) -> tuple[_Plan, bool]:
+    """:func:`plan` with a clear error for a non-string ``seq``."""
+    if not isinstance(seq, str):
+        raise ValueError(f"seq: expected a string such as 'ZYX' or 'xyz', got {seq!r}")
+    return plan(seq)
+
+
+ZYZ = plan("ZYZ")[0]
+XYZ = plan("XYZ")[0]
+
+
+# -- argument handling shared by all three-angle functions ----------------------------
+
+
+def angles_in(
+    args: tuple[object, ...], unit: str, names: tuple[str, str, str]
+) -> tuple[Any, Any, Any, tuple[int, ...] | None, Any, Ops]:
+    """Three angles in radians from ``f(a, b, c)`` or ``f(angles)``, with batch and dtype.
+
+    Single angles come back as Python floats (batch None) for the fast path.
+    """
+    f = unit_factor(unit)
+    if len(args) == 3 and all(type(v) in FAST_SCALARS for v in args):
+        a, b, c = (float(v) * f for v in args)  # type: ignore[arg-type]
+        if math.isfinite(a + b + c):
+            return a, b, c, None, np.float64, ScalarOps
+    elif len(args) == 1:
+        v = args[0]
+        if type(v) is np.ndarray and v.shape == (3,) and v.dtype == np.float64:
+            a, b, c = (x * f for x in v.tolist())
+            if math.isfinite(a + b + c):
+                return a, b, c, None, np.float64, ScalarOps
+    x, y, z = three(args, names)
+    if f != 1.0:
+        x, y, z = x * f, y * f, z * f
+    return x, y, z, x.shape, x.dtype, ArrayOps
+
+
+def angles_out(
+    a: Any, b: Any, c: Any, batch: tuple[int, ...] | None, dtype: Any, unit: str
+) -> FloatArray:
+    """Stack three angles into ``(..., 3)``, converted from radians to ``unit``."""
+    f = unit_factor(unit)
+    if f != 1.0:
+        g = 1.0 / f
+        a, b, c = a * g, b * g, c * g
+    return stack_last((a, b, c), batch, dtype)
+
+
+def rotation_in(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
+    """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype."""
+    r = single_entries(R)
+    if r is not None:
+        return r, None, np.float64, ScalarOps
+    a = as_rotation_part(R, name)
+    return entries(a), a.shape[:-2], a.dtype, ArrayOps
+
+
+def lock_tol(dtype: Any) -> float:
+    """Below this sine (cosine) of the middle angle a sequence is at gimbal lock."""
+    return 10.0 * float(np.finfo(dtype).eps)
+
+
+def matrix_out(
+    e: tuple[Any, ...], batch: tuple[int, ...] | None, dtype: Any, hom: bool
+) -> FloatArray:
+    """Assemble 9 rotation entries as ``(..., 3, 3)`` or, with ``hom``, ``(..., 4, 4)``."""
+    if hom:
+        return assemble(hom_entries(e, _ZERO3), batch, 4, dtype)
+    return assemble(e, batch, 3, dtype)
+
+
+# -- ZYZ Euler angles ------------------------------------------------------------------
+
+
+def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
+    a, b, c, batch, dtype, xp = angles_in(args, unit, ("phi", "theta", "psi"))
+    return matrix_out(ZYZ.matrix(a, b, c, xp), batch, dtype, hom)
+
+
+def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
+    """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
+
+    Parameters
+    ----------
+    *angles : phi, theta, psi (floats or broadcastable arrays), or one array (..., 3)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> R = pk.eul2r(0.1, 0.2, 0.3)
+    >>> bool(np.allclose(R, pk.rotz(0.1) @ pk.roty(0.2) @ pk.rotz(0.3), atol=1e-15))
+    True
+    """
+    return _eul(angles, unit, False)
+
+
+def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform from ZYZ Euler angles: ``[[Rz(φ) Ry(θ) Rz(ψ), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    *angles : phi, theta, psi (floats or broadcastable arrays), or one array (..., 3)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.eul2tr([[0.1, 0.2, 0.3], [0.0, 0.0, 0.0]]).shape
+    (2, 4, 4)
+    """
+    return _eul(angles, unit, True)
+
+
+def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
+    """ZYZ Euler angles ``(φ, θ, ψ)`` of a rotation, ``R = Rz(φ) Ry(θ) Rz(ψ)``.
+
+    Returns ``θ ∈ [0, π]``, or with ``flip=True`` the other solution ``θ ∈ [-π, 0]``;
+    ``φ, ψ ∈ (-π, π]``. At gimbal lock (``sin θ = 0`` to rounding) ``φ = 0`` and ψ carries
+    the rest, so that ``eul2r(tr2eul(R))`` reproduces R.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+    flip : bool
+        Return the solution with ``θ ≤ 0``.
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.tr2eul(pk.eul2r(0.1, 0.2, 0.3))
+    array([0.1, 0.2, 0.3])
+    >>> pk.tr2eul(pk.eul2r(0.1, -0.2, 0.3))  # (-π + 0.1, 0.2, -π + 0.3)
+    array([-3.04159265,  0.2       , -2.84159265])
+    """
+    r, batch, dtype, xp = rotation_in(R)
+    tol = lock_tol(dtype)
+    a, b, c = ZYZ.extract(r, False, tol, xp)
+    if flip:
+        moved = xp.hypot(r[2], r[5]) > tol
+        a = xp.where(moved, _wrap(a + PI, xp), a)
+        c = xp.where(moved, _wrap(c + PI, xp), c)
+        b = -b
+    return angles_out(a, b, c, batch, dtype, unit)
+
+
+# -- every other sequence --------------------------------------------------------------
+
+
+def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
+    p, reverse = checked_plan(seq)
+    a, b, c, batch, dtype, xp = angles_in(args, unit, ("a", "b", "c"))
+    if reverse:
+        a, c = c, a
+    return matrix_out(p.matrix(a, b, c, xp), batch, dtype, hom)
+
+
+def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
+    """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
+
+    Intrinsic ``"ABC"`` (uppercase): ``R = R_A(a) R_B(b) R_C(c)``; extrinsic ``"abc"``
+    (lowercase): ``R = R_C(c) R_B(b) R_A(a)``.
+
+    Parameters
+    ----------
+    seq : str
+        Three axis letters, e.g. ``"ZYX"``, ``"XYZ"``, ``"zxz"``.
+    *angles : a, b, c (floats or broadcastable arrays), or one array (..., 3)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> R = pk.euler2r("ZYX", 0.1, 0.2, 0.3)
+    >>> bool(np.allclose(R, pk.rotz(0.1) @ pk.roty(0.2) @ pk.rotx(0.3), atol=1e-15))
+    True
+    """
+    return _euler(seq, angles, unit, False)
+
+
+def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform ``[[euler2r(seq, a, b, c), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    seq : str
+        Three axis letters, e.g. ``"ZYX"``, ``"XYZ"``, ``"zxz"``.
+    *angles : a, b, c (floats or broadcastable arrays), or one array (..., 3)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.euler2tr("xyz", [0.1, 0.2, 0.3]).shape
+    (4, 4)
+    """
+    return _euler(seq, angles, unit, True)
+
+
+def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
+    """Angles ``(a, b, c)`` of a rotation in any Euler/Cardan sequence (scipy's rule).
+
+    The inverse of :func:`euler2r`. Outer angles in ``(-π, π]``; the middle one in
+    ``[0, π]`` (proper Euler, e.g. ``"ZYZ"``) or ``[-π/2, π/2]`` (Tait-Bryan, e.g.
+    ``"ZYX"``). At gimbal lock the first angle ``a`` is 0.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+    seq : str
+        Three axis letters, e.g. ``"ZYX"``, ``"XYZ"``, ``"zxz"``.
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.tr2euler(pk.euler2r("zxy", 0.1, 0.2, 0.3), "zxy")
+    array([0.1, 0.2, 0.3])
+    """
+    p, reverse = checked_plan(seq)
+    r, batch, dtype, xp = rotation_in(R)
+    a, b, c = p.extract(r, reverse, lock_tol(dtype), xp)
+    if reverse:
+        a, c = c, a
+    return angles_out(a, b, c, batch, dtype, unit)
+
+
+def order_choice(order: object) -> str:
+    """Validate a roll-pitch-yaw ``order``."""
+    return choice(order, "order", ("xyz", "zyx"))

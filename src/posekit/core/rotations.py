@@ -1,0 +1,340 @@
+"""Rotation matrices: elementary rotations, skew-symmetric matrices, checks and repair.
+
+Glossary
+--------
+R
+    A rotation matrix, shape ``(..., 3, 3)``, orthonormal with ``det R = +1``. Its columns
+    are the unit axes of the rotated frame expressed in the reference frame.
+[v]x
+    The skew-symmetric matrix of a 3-vector, ``[v]x w = v x w``.
+se(3) matrix
+    ``[[ [w]x, v ], [0, 0]]``, shape ``(..., 4, 4)``, for the 6-vector ``(v, w)``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .._checks import (
+    FAST_SCALARS,
+    FloatArray,
+    as_real,
+    as_shaped,
+    unit_factor,
+)
+from ._ops import assemble, stack_last
+
+__all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
+
+
+def _rx(c: Any, s: Any) -> tuple[Any, ...]:
+    return (1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+
+
+def _ry(c: Any, s: Any) -> tuple[Any, ...]:
+    return (c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+
+
+def _rz(c: Any, s: Any) -> tuple[Any, ...]:
+    return (c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+
+
+ELEMENTARY = {"x": _rx, "y": _ry, "z": _rz}
+
+
+def hom_entries(r: tuple[Any, ...] | list[Any], t: tuple[Any, ...]) -> tuple[Any, ...]:
+    """The 16 entries of ``[[R, t], [0, 1]]`` from the 9 of R and the 3 of t."""
+    return (*r[0:3], t[0], *r[3:6], t[1], *r[6:9], t[2], 0.0, 0.0, 0.0, 1.0)
+
+
+def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
+    """Rotation about a coordinate axis, 3x3 or (``hom``) 4x4, over a batch of angles."""
+    f = unit_factor(unit)
+    if type(theta) in FAST_SCALARS:
+        t = theta * f  # type: ignore[operator]
+        if not math.isfinite(t):
+            raise ValueError(f"theta: expected a finite number, got {theta}")
+        e = ELEMENTARY[axis](math.cos(t), math.sin(t))
+        batch = None
+        dtype: Any = np.float64
+    else:
+        ta = as_real(theta, "theta") * f
+        e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
+        batch, dtype = ta.shape, ta.dtype
+    if hom:
+        return assemble(hom_entries(e, (0.0, 0.0, 0.0)), batch, 4, dtype)
+    return assemble(e, batch, 3, dtype)
+
+
+def rotx(theta: object, unit: str = "rad") -> FloatArray:
+    """Rotation about the x-axis.
+
+    ``Rx(θ) = [[1, 0, 0], [0, cθ, -sθ], [0, sθ, cθ]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+        Angle of rotation.
+    unit : {"rad", "deg"}
+        Unit of ``theta``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.rotx(90, unit="deg").round(12) + 0.0
+    array([[ 1.,  0.,  0.],
+           [ 0.,  0., -1.],
+           [ 0.,  1.,  0.]])
+    """
+    return elementary("x", theta, unit, False)
+
+
+def roty(theta: object, unit: str = "rad") -> FloatArray:
+    """Rotation about the y-axis.
+
+    ``Ry(θ) = [[cθ, 0, sθ], [0, 1, 0], [-sθ, 0, cθ]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+        Angle of rotation.
+    unit : {"rad", "deg"}
+        Unit of ``theta``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.roty([0.0, 0.5]).shape
+    (2, 3, 3)
+    """
+    return elementary("y", theta, unit, False)
+
+
+def rotz(theta: object, unit: str = "rad") -> FloatArray:
+    """Rotation about the z-axis.
+
+    ``Rz(θ) = [[cθ, -sθ, 0], [sθ, cθ, 0], [0, 0, 1]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+        Angle of rotation.
+    unit : {"rad", "deg"}
+        Unit of ``theta``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.rotz(30, unit="deg")[0]
+    array([ 0.8660254, -0.5      ,  0.       ])
+    """
+    return elementary("z", theta, unit, False)
+
+
+def skew(v: object) -> FloatArray:
+    """Skew-symmetric matrix of a 3-vector.
+
+    ``skew(v) @ w == np.cross(v, w)``; ``skew(v) = [[0, -z, y], [z, 0, -x], [-y, x, 0]]``.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.skew([1, 2, 3])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    """
+    a = as_shaped(v, "v", (3,))
+    x, y, z = a[..., 0], a[..., 1], a[..., 2]
+    return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
+
+
+def vex(S: object) -> FloatArray:
+    """The 3-vector of a skew-symmetric matrix, the inverse of :func:`skew`.
+
+    ``vex(S) = ((S32 - S23) / 2, (S13 - S31) / 2, (S21 - S12) / 2)``: the vector of the
+    skew-symmetric part of S, so a matrix that is skew-symmetric only to rounding is read
+    in the least-squares sense.
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.vex(pk.skew([1, 2, 3]))
+    array([1., 2., 3.])
+    """
+    a = as_shaped(S, "S", (3, 3))
+    return stack_last(
+        (
+            0.5 * (a[..., 2, 1] - a[..., 1, 2]),
+            0.5 * (a[..., 0, 2] - a[..., 2, 0]),
+            0.5 * (a[..., 1, 0] - a[..., 0, 1]),
+        ),
+        a.shape[:-2],
+        a.dtype,
+    )
+
+
+def skewa(x: object) -> FloatArray:
+    """The se(3) matrix of a 6-vector (twist) ``(v, ω)``.
+
+    ``skewa((v, ω)) = [[skew(ω), v], [0, 0]]``, translation part first.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 6)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.skewa([1, 2, 3, 0, 0, 1])[:3]
+    array([[ 0., -1.,  0.,  1.],
+           [ 1.,  0., -0.,  2.],
+           [-0.,  0.,  0.,  3.]])
+    """
+    a = as_shaped(x, "x", (6,))
+    v1, v2, v3, w1, w2, w3 = (a[..., k] for k in range(6))
+    e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
+    return assemble(e, a.shape[:-1], 4, a.dtype)
+
+
+def vexa(X: object) -> FloatArray:
+    """The 6-vector ``(v, ω)`` of an se(3) matrix, the inverse of :func:`skewa`.
+
+    Parameters
+    ----------
+    X : array_like, shape (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.vexa(pk.skewa([1, 2, 3, 4, 5, 6]))
+    array([1., 2., 3., 4., 5., 6.])
+    """
+    a = as_shaped(X, "X", (4, 4))
+    return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
+
+
+def default_atol(a: FloatArray, atol: float | None) -> float:
+    """The tolerance for validity checks: ``atol``, else 1e-10 (float64) or 1e-5 (float32)."""
+    if atol is None:
+        return 1e-5 if a.dtype == np.float32 else 1e-10
+    atol = float(atol)
+    if not atol >= 0.0:
+        raise ValueError(f"atol: expected a non-negative number, got {atol}")
+    return atol
+
+
+def orthonormality_error(R: FloatArray) -> FloatArray:
+    """``max |RᵀR - I|`` over each matrix of a stack, shape ``(...)``."""
+    g = np.matmul(np.swapaxes(R, -1, -2), R)
+    g -= np.eye(3, dtype=R.dtype)
+    return np.abs(g).max(axis=(-2, -1))
+
+
+def isrot(R: object, atol: float | None = None) -> Any:
+    """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    atol : float, optional
+        Absolute tolerance; default 1e-10 for float64 and 1e-5 for float32.
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (...)
+        False for matrices with NaN or infinite entries.
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> bool(pk.isrot(pk.rotx(0.3))), bool(pk.isrot(2 * pk.rotx(0.3)))
+    (True, False)
+    """
+    a = as_shaped(R, "R", (3, 3), finite=False)
+    tol = default_atol(a, atol)
+    with np.errstate(invalid="ignore"):
+        ok = (orthonormality_error(a) <= tol) & (np.linalg.det(a) > 0)
+    return ok if ok.ndim else bool(ok)
+
+
+def trnorm(R: object) -> FloatArray:
+    """The nearest proper rotation (Frobenius norm) to each matrix.
+
+    ``trnorm(R) = U diag(1, 1, det(U Vᵀ)) Vᵀ`` for the SVD ``R = U Σ Vᵀ``, polished by one
+    Newton step so that the result is orthonormal with ``det = +1`` to rounding. A 4x4
+    transform keeps its translation and gets the bottom row ``(0, 0, 0, 1)``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, same shape as ``R``
+
+    Raises
+    ------
+    ValueError
+        If a matrix has rank below 2, where no unique nearest rotation exists.
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> bool(np.allclose(pk.trnorm(1.01 * pk.rotx(0.3)), pk.rotx(0.3), atol=1e-15))
+    True
+    """
+    a = as_real(R, "R")
+    if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        out = a.copy()
+        out[..., :3, :3] = trnorm(a[..., :3, :3])
+        out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        return out
+    a = as_shaped(a, "R", (3, 3), alt="(..., 4, 4)")
+    u, sv, vt = np.linalg.svd(a)
+    if np.any(sv[..., 1] <= 1e-12 * sv[..., 0]):
+        raise ValueError("R: a matrix has rank below 2; it has no unique nearest rotation")
+    d = np.sign(np.linalg.det(np.matmul(u, vt)))
+    u[..., :, 2] *= d[..., None]
+    q = np.matmul(u, vt)
+    q = 1.5 * q - 0.5 * np.matmul(q, np.matmul(np.swapaxes(q, -1, -2), q))
+    return q

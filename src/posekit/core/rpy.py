@@ -1,0 +1,120 @@
+"""Roll-pitch-yaw angles: roll about x, pitch about y, yaw about z, in either order.
+
+Glossary
+--------
+order="xyz" (default, the notes' convention)
+    ``rpy2r(r, p, y) = Rx(r) Ry(p) Rz(y)``; scipy ``from_euler("XYZ", [r, p, y])``.
+order="zyx" (vehicles, aerospace)
+    ``rpy2r(r, p, y) = Rz(y) Ry(p) Rx(r)``; scipy ``from_euler("ZYX", [y, p, r])``.
+ranges
+    :func:`tr2rpy` returns pitch in ``[-π/2, π/2]``, roll and yaw in ``(-π, π]``; at
+    ``|pitch| = π/2`` (gimbal lock) roll is 0 and yaw carries the combination.
+"""
+
+from __future__ import annotations
+
+from .._checks import FloatArray
+from .euler import (
+    XYZ,
+    angles_in,
+    angles_out,
+    lock_tol,
+    matrix_out,
+    order_choice,
+    plan,
+    rotation_in,
+)
+
+__all__ = ["rpy2r", "rpy2tr", "tr2rpy"]
+
+_ZYX = plan("ZYX")[0]
+
+
+def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArray:
+    order = order_choice(order)
+    r, p, y, batch, dtype, xp = angles_in(args, unit, ("roll", "pitch", "yaw"))
+    e = XYZ.matrix(r, p, y, xp) if order == "xyz" else _ZYX.matrix(y, p, r, xp)
+    return matrix_out(e, batch, dtype, hom)
+
+
+def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
+    """Rotation matrix from roll, pitch and yaw.
+
+    ``order="xyz"``: ``R = Rx(roll) Ry(pitch) Rz(yaw)``;
+    ``order="zyx"``: ``R = Rz(yaw) Ry(pitch) Rx(roll)``.
+
+    Parameters
+    ----------
+    *angles : roll, pitch, yaw (floats or broadcastable arrays), or one array (..., 3)
+    order : {"xyz", "zyx"}
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> R = pk.rpy2r(0.1, 0.2, 0.3, order="zyx")
+    >>> bool(np.allclose(R, pk.rotz(0.3) @ pk.roty(0.2) @ pk.rotx(0.1), atol=1e-15))
+    True
+    """
+    return _rpy(angles, order, unit, False)
+
+
+def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
+    """Homogeneous transform ``[[rpy2r(roll, pitch, yaw, order), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    *angles : roll, pitch, yaw (floats or broadcastable arrays), or one array (..., 3)
+    order : {"xyz", "zyx"}
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.rpy2tr(10, 20, 30, unit="deg").shape
+    (4, 4)
+    """
+    return _rpy(angles, order, unit, True)
+
+
+def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
+    """Roll, pitch and yaw ``(r, p, y)`` of a rotation, the inverse of :func:`rpy2r`.
+
+    Pitch in ``[-π/2, π/2]``, roll and yaw in ``(-π, π]``. At gimbal lock
+    (``cos pitch = 0`` to rounding) roll is 0 and yaw carries the rest, so that
+    ``rpy2r(tr2rpy(R))`` reproduces R.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+    order : {"xyz", "zyx"}
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.tr2rpy(pk.rpy2r(0.1, 0.2, 0.3))
+    array([0.1, 0.2, 0.3])
+    >>> pk.tr2rpy(pk.rpy2r(0.1, 0.2, 0.3, order="zyx"), order="zyx")
+    array([0.1, 0.2, 0.3])
+    """
+    order = order_choice(order)
+    r, batch, dtype, xp = rotation_in(R)
+    tol = lock_tol(dtype)
+    if order == "xyz":
+        roll, pitch, yaw = XYZ.extract(r, False, tol, xp)
+    else:
+        yaw, pitch, roll = _ZYX.extract(r, True, tol, xp)
+    return angles_out(roll, pitch, yaw, batch, dtype, unit)

@@ -1,0 +1,347 @@
+"""Homogeneous transforms: SE(3) as 4x4 matrices.
+
+Glossary
+--------
+T
+    A homogeneous transform ``[[R, t], [0, 1]]``, shape ``(..., 4, 4)``: ``ᴬTʙ`` maps
+    points of frame B to frame A, ``ᴬp̃ = ᴬTʙ ᴮp̃`` with ``p̃ = [p; 1]``.
+composition
+    The matrix product along the frame chain, ``ᴬTc = ᴬTʙ @ ᴮTc`` (NumPy's ``@`` already
+    broadcasts over batches).
+inverse
+    ``T⁻¹ = [[Rᵀ, -Rᵀ t], [0, 1]]``, in closed form (:func:`trinv`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
+from ._ops import assemble, entries
+from .rotations import default_atol, elementary, hom_entries, isrot
+
+__all__ = [
+    "homtrans",
+    "ishom",
+    "r2t",
+    "rt2tr",
+    "t2r",
+    "tr2rt",
+    "transl",
+    "trinv",
+    "trotx",
+    "troty",
+    "trotz",
+]
+
+
+def trotx(theta: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform of a rotation about the x-axis: ``[[Rx(θ), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.trotx(0.5).shape, pk.trotx([0.1, 0.2, 0.3]).shape
+    ((4, 4), (3, 4, 4))
+    """
+    return elementary("x", theta, unit, True)
+
+
+def troty(theta: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform of a rotation about the y-axis: ``[[Ry(θ), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.troty(90, unit="deg")[0].round(12) + 0.0
+    array([0., 0., 1., 0.])
+    """
+    return elementary("y", theta, unit, True)
+
+
+def trotz(theta: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform of a rotation about the z-axis: ``[[Rz(θ), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> (pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"))[:3, 3]
+    array([1., 0., 0.])
+    """
+    return elementary("z", theta, unit, True)
+
+
+_EYE3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+
+
+def transl(*args: object) -> FloatArray:
+    """Pure translation ``[[I, t], [0, 1]]``, or the translation of a transform.
+
+    ``transl(x, y, z)`` and ``transl(t)`` with ``t`` of shape ``(..., 3)`` build transforms;
+    ``transl(T)`` with ``T`` of shape ``(..., 4, 4)`` returns its translation ``(..., 3)``.
+
+    Parameters
+    ----------
+    *args : three floats or arrays (x, y, z), or one array of shape (..., 3) or (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4) or (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> T = pk.transl(1, 2, 3)
+    >>> T[:3, 3], pk.transl(T)
+    (array([1., 2., 3.]), array([1., 2., 3.]))
+    """
+    if len(args) == 3 and all(type(a) in FAST_SCALARS for a in args):
+        t: tuple[Any, ...] = tuple(float(a) for a in args)  # type: ignore[arg-type]
+        if not math.isfinite(sum(t)):
+            three(args, ("x", "y", "z"))  # raises, naming the argument
+        return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
+    if len(args) == 1:
+        a = as_real(args[0], "t")
+        if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+            return a[..., :3, 3].copy()
+        a = as_shaped(a, "t", (3,), alt="(..., 4, 4)")
+        t = (a[..., 0], a[..., 1], a[..., 2])
+        return assemble(hom_entries(_EYE3, t), a.shape[:-1], 4, a.dtype)
+    x, y, z = three(args, ("x", "y", "z"))
+    return assemble(hom_entries(_EYE3, (x, y, z)), x.shape, 4, x.dtype)
+
+
+def r2t(R: object) -> FloatArray:
+    """Rotation matrix to homogeneous transform: ``[[R, 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.r2t(pk.rotz(0.1))[3]
+    array([0., 0., 0., 1.])
+    """
+    return rt2tr(R, (0.0, 0.0, 0.0))
+
+
+def t2r(T: object) -> FloatArray:
+    """The rotation part of homogeneous transforms: ``T[..., :3, :3]`` (a copy).
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> bool(np.array_equal(pk.t2r(pk.trotx(0.2)), pk.rotx(0.2)))
+    True
+    """
+    return as_shaped(T, "T", (4, 4))[..., :3, :3].copy()
+
+
+def rt2tr(R: object, t: object) -> FloatArray:
+    """Homogeneous transforms from rotations and translations: ``[[R, t], [0, 1]]``.
+
+    The batch shapes of ``R`` and ``t`` broadcast.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+    t : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.rt2tr(pk.rotx(0.3), [1, 2, 3])[:, 3]
+    array([1., 2., 3., 1.])
+    """
+    r = as_shaped(R, "R", (3, 3))
+    v = as_shaped(t, "t", (3,))
+    batch = broadcast_shapes(r.shape[:-2], v.shape[:-1], ("R", "t"))
+    out = np.zeros((*batch, 4, 4), dtype=np.result_type(r, v))
+    out[..., :3, :3] = r
+    out[..., :3, 3] = v
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
+    """Split homogeneous transforms into rotations and translations (copies).
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+
+    Returns
+    -------
+    R : ndarray, shape (..., 3, 3)
+    t : ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> R, t = pk.tr2rt(pk.transl(1, 2, 3))
+    >>> t
+    array([1., 2., 3.])
+    """
+    a = as_shaped(T, "T", (4, 4))
+    return a[..., :3, :3].copy(), a[..., :3, 3].copy()
+
+
+def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
+    r11, r12, r13, x, r21, r22, r23, y, r31, r32, r33, z = e[:12]
+    return (
+        *(r11, r21, r31, -(r11 * x + r21 * y + r31 * z)),
+        *(r12, r22, r32, -(r12 * x + r22 * y + r32 * z)),
+        *(r13, r23, r33, -(r13 * x + r23 * y + r33 * z)),
+        *(0.0, 0.0, 0.0, 1.0),
+    )
+
+
+def trinv(T: object) -> FloatArray:
+    """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
+
+    The rotation part is assumed orthonormal (as in any valid transform); no general
+    matrix inverse is computed.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> T = pk.transl(1, 2, 3) @ pk.trotx(0.3)
+    >>> bool(np.allclose(pk.trinv(T) @ T, np.eye(4), atol=1e-15))
+    True
+    """
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        e = T.ravel().tolist()
+        if math.isfinite(sum(e)):
+            return assemble(_inverse_entries(e), None, 4, np.float64)
+    a = as_shaped(T, "T", (4, 4))
+    return assemble(_inverse_entries(entries(a, 4)), a.shape[:-2], 4, a.dtype)
+
+
+def homtrans(T: object, points: object) -> FloatArray:
+    """Apply transforms (or rotations) to points given as rows.
+
+    ``p' = R p + t`` for each point: the rows of ``points`` are the column vectors ``p`` of
+    ``p̃' = T p̃``. The batch shapes of ``T`` and ``points`` broadcast; one transform of
+    shape ``(4, 4)`` applied to ``(N, 3)`` points is a single matrix product.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4) or (..., 3, 3)
+    points : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.homtrans(pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"), [1, 0, 0]).round(12)
+    array([1., 1., 0.])
+    """
+    a = as_real(T, "T")
+    if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        r, t = a[..., :3, :3], a[..., :3, 3]
+    elif a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        r, t = a, None
+    else:
+        raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
+    p = as_shaped(points, "points", (3,))
+    if r.ndim == 2:
+        out = p @ r.T
+    else:
+        broadcast_shapes(r.shape[:-2], p.shape[:-1], ("T", "points"))
+        out = np.matmul(r, p[..., None])[..., 0]
+    if t is not None:
+        out = out + t
+    return out
+
+
+def ishom(T: object, atol: float | None = None) -> Any:
+    """Whether matrices are rigid transforms: a valid rotation part and bottom row (0, 0, 0, 1).
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+    atol : float, optional
+        Absolute tolerance on ``|RᵀR - I|`` and on the bottom row; default 1e-10 (float64)
+        or 1e-5 (float32).
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (...)
+        False for matrices with NaN or infinite entries.
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> T = pk.transl(1, 2, 3)
+    >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T))
+    (True, False)
+    """
+    a = as_shaped(T, "T", (4, 4), finite=False)
+    tol = default_atol(a, atol)
+    last = np.abs(a[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], dtype=a.dtype)).max(axis=-1)
+    with np.errstate(invalid="ignore"):
+        ok = (
+            np.asarray(isrot(a[..., :3, :3], tol))
+            & (last <= tol)
+            & np.isfinite(a[..., :3, 3]).all(axis=-1)
+        )
+    return ok if ok.ndim else bool(ok)
