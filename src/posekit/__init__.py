@@ -1,6 +1,25 @@
-"""posekit: the pose of rigid bodies in 3D."""
+"""posekit: the pose of rigid bodies in 3D.
 
+Rotations SO(3) and rigid motions SE(3) in every representation of the "Pose in 3D"
+chapter of Corke's *Robotics, Vision and Control*, with the toolbox's names, batched over
+leading dimensions and exact at every singularity. See ``docs/conventions.md``.
+"""
+
+from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
+from .core.quaternions import (
+    q2r,
+    q2tr,
+    q2xyzw,
+    qconj,
+    qinv,
+    qnorm,
+    qqmul,
+    qunit,
+    qvmul,
+    r2q,
+    xyzw2q,
+)
 from .core.rotations import isrot, rotx, roty, rotz, skew, skewa, trnorm, vex, vexa
 from .core.rpy import rpy2r, rpy2tr, tr2rpy
 from .core.transforms import (
@@ -16,8 +35,12 @@ from .core.transforms import (
     troty,
     trotz,
 )
+from .core.twovec import oa2r, oa2tr
+from .printing import trprint
 
 __all__ = [
+    "angvec2r",
+    "angvec2tr",
     "eul2r",
     "eul2tr",
     "euler2r",
@@ -25,6 +48,18 @@ __all__ = [
     "homtrans",
     "ishom",
     "isrot",
+    "oa2r",
+    "oa2tr",
+    "q2r",
+    "q2tr",
+    "q2xyzw",
+    "qconj",
+    "qinv",
+    "qnorm",
+    "qqmul",
+    "qunit",
+    "qvmul",
+    "r2q",
     "r2t",
     "rotx",
     "roty",
@@ -35,6 +70,7 @@ __all__ = [
     "skew",
     "skewa",
     "t2r",
+    "tr2angvec",
     "tr2eul",
     "tr2euler",
     "tr2rpy",
@@ -45,6 +81,8 @@ __all__ = [
     "trotx",
     "troty",
     "trotz",
+    "trprint",
     "vex",
     "vexa",
+    "xyzw2q",
 ]

@@ -165,3 +165,16 @@ def broadcast_shapes(
             f"{names[0]} and {names[1]}: batch shapes {_shape_str(a)} and {_shape_str(b)} "
             "do not broadcast"
         ) from None
+
+
+def raise_where(bad: Any, message: str) -> None:
+    """Raise ``ValueError(message)`` if any element of the boolean ``bad`` is true.
+
+    The message gets the batch index of the first offending element.
+    """
+    if np.any(bad):
+        b = np.asarray(bad)
+        where = (
+            "" if b.ndim == 0 else f" (at batch index {tuple(int(i) for i in np.argwhere(b)[0])})"
+        )
+        raise ValueError(message + where)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray
+from .._checks import FAST_SCALARS, FloatArray
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -104,3 +104,21 @@ def single_entries(m: object) -> list[float] | None:
     if not math.isfinite(sum(r)):
         return None
     return r
+
+
+def single_vector(v: object, n: int) -> list[float] | None:
+    """The ``n`` entries of a single finite float vector (ndarray, list or tuple), else None."""
+    t = type(v)
+    if t is np.ndarray:
+        if v.shape != (n,) or v.dtype != np.float64:  # type: ignore[attr-defined]
+            return None
+        e: list[float] = v.tolist()  # type: ignore[attr-defined]
+    elif (t is list or t is tuple) and len(v) == n:  # type: ignore[arg-type]
+        if not all(type(x) in FAST_SCALARS for x in v):  # type: ignore[attr-defined]
+            return None
+        e = [float(x) for x in v]  # type: ignore[attr-defined]
+    else:
+        return None
+    if not math.isfinite(sum(e)):
+        return None
+    return e

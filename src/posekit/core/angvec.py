@@ -1,0 +1,172 @@
+"""Angle and axis: a rotation by θ about the unit vector n.
+
+Glossary
+--------
+Rodrigues' formula
+    ``R = I + sin θ [n]x + (1 - cos θ) [n]x²``, equal to the notes'
+    ``I + sin θ S(n) + (1 - cos θ)(n nᵀ - I)`` for a unit n. posekit evaluates
+    ``1 - cos θ`` as ``2 sin²(θ/2)``, which keeps its relative precision at small θ.
+ranges
+    :func:`tr2angvec` returns ``θ ∈ [0, π]`` and a unit axis, ``(0, [0, 0, 0])`` at the
+    identity. At θ = π the axis sign is arbitrary: both signs are the same rotation.
+method
+    :func:`tr2angvec` goes through the unit quaternion of Shepperd's method,
+    ``θ = 2 atan2(|v|, s)`` and ``n = v / |v|``; unlike ``acos((trace - 1) / 2)`` this is
+    exact to rounding near 0 and near π.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
+from ._ops import ArrayOps, Ops, ScalarOps, single_vector
+from .euler import matrix_out
+from .quaternions import shepperd
+
+__all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
+
+_ZERO_AXIS = "v: expected a non-zero axis for a non-zero angle, got a zero vector"
+
+
+def _rodrigues(c: Any, s: Any, h: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
+    """Entries of Rodrigues' formula for a unit axis, ``h = 1 - cos θ``."""
+    hx, hy, hz = h * x, h * y, h * z
+    xy, xz, yz = hx * y, hx * z, hy * z
+    sx, sy, sz = s * x, s * y, s * z
+    return (
+        *(c + hx * x, xy - sz, xz + sy),
+        *(xy + sz, c + hy * y, yz - sx),
+        *(xz - sy, yz + sx, c + hz * z),
+    )
+
+
+def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
+    f = unit_factor(unit)
+    e = single_vector(v, 3)
+    if type(theta) in FAST_SCALARS and e is not None:
+        t = float(theta) * f  # type: ignore[arg-type]
+        if math.isfinite(t):
+            n = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+            if n == 0.0:
+                if t != 0.0:
+                    raise ValueError(_ZERO_AXIS)
+                n = 1.0
+            sh = math.sin(0.5 * t)
+            r = _rodrigues(math.cos(t), math.sin(t), 2.0 * sh * sh, *(x / n for x in e))
+            return matrix_out(r, None, np.float64, hom)
+    ta = as_real(theta, "theta") * f
+    va = as_shaped(v, "v", (3,))
+    norm = np.sqrt(np.einsum("...i,...i->...", va, va))
+    try:
+        ta, norm = np.broadcast_arrays(ta, norm)
+    except ValueError:
+        raise ValueError(
+            f"theta and v: batch shapes {ta.shape} and {va.shape[:-1]} do not broadcast"
+        ) from None
+    raise_where((norm == 0.0) & (ta != 0.0), _ZERO_AXIS)
+    u = va / np.where(norm == 0.0, 1.0, norm)[..., None]
+    sh = np.sin(0.5 * ta)
+    dtype = np.result_type(ta, va)
+    r = _rodrigues(np.cos(ta), np.sin(ta), 2.0 * sh * sh, u[..., 0], u[..., 1], u[..., 2])
+    return matrix_out(r, ta.shape, dtype, hom)
+
+
+def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
+    """Rotation by ``theta`` about the axis ``v`` (Rodrigues' formula).
+
+    ``R = I + sin θ [n]x + (1 - cos θ) [n]x²`` with ``n = v / |v|``. θ = 0 gives the
+    identity for any v, the zero vector included. The batch shapes of ``theta`` and ``v``
+    broadcast.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+    v : array_like, shape (..., 3)
+        Axis, any non-zero length.
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Raises
+    ------
+    ValueError
+        For a zero axis with a non-zero angle.
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> bool(np.allclose(pk.angvec2r(0.3, [0, 0, 2]), pk.rotz(0.3), atol=1e-15))
+    True
+    """
+    return _angvec(theta, v, unit, False)
+
+
+def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
+    """Homogeneous transform ``[[angvec2r(θ, v), 0], [0, 1]]``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (...)
+    v : array_like, shape (..., 3)
+    unit : {"rad", "deg"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.angvec2tr(90, [1, 0, 0], unit="deg").shape
+    (4, 4)
+    """
+    return _angvec(theta, v, unit, True)
+
+
+def _angle_axis(q: Any, xp: Ops) -> tuple[Any, Any]:
+    """``θ = 2 atan2(|v|, s)`` and ``|v|`` of a unit quaternion with ``s >= 0``."""
+    w, x, y, z = q
+    n = xp.sqrt(x * x + y * y + z * z)
+    return 2.0 * xp.atan2(n, w), n
+
+
+def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
+    """Angle and unit axis ``(θ, n)`` of a rotation, ``R = angvec2r(θ, n)``.
+
+    ``θ ∈ [0, π]``; the identity gives ``(0, [0, 0, 0])``; at θ = π the axis sign is
+    arbitrary.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+    unit : {"rad", "deg"}
+        Unit of the returned angle.
+
+    Returns
+    -------
+    theta : float or ndarray, shape (...)
+    n : ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> theta, n = pk.tr2angvec(pk.roty(0.5))
+    >>> float(theta), n
+    (0.5, array([0., 1., 0.]))
+    """
+    f = unit_factor(unit)
+    q, batch, _ = shepperd(R)
+    if batch is None:
+        theta, n = _angle_axis(q, ScalarOps)
+        k = 1.0 / n if n > 0.0 else 0.0
+        return np.float64(theta / f), np.array((q[1] * k, q[2] * k, q[3] * k))
+    theta, n = _angle_axis(q, ArrayOps)
+    k = np.where(n > 0.0, 1.0, 0.0) / np.where(n > 0.0, n, 1.0)
+    axis = np.stack((q[1] * k, q[2] * k, q[3] * k), axis=-1)
+    return (theta / f if f != 1.0 else theta), axis

@@ -1,0 +1,448 @@
+"""Quaternions, scalar first: ``q = [s, x, y, z]``, shape ``(..., 4)``.
+
+Glossary
+--------
+Hamilton product
+    ``(s1, v1) ⊗ (s2, v2) = (s1 s2 - v1·v2, s1 v2 + s2 v1 + v1 × v2)``, so that
+    ``q2r(q1 ⊗ q2) = q2r(q1) @ q2r(q2)``; ``i² = j² = k² = ijk = -1``.
+unit quaternion
+    ``|q| = 1``; ``q`` and ``-q`` are the same rotation (double cover). For angle θ about
+    the unit axis n, ``q = (cos(θ/2), sin(θ/2) n)``.
+Shepperd's method
+    :func:`r2q` reads the largest of ``4s², 4x², 4y², 4z²`` from the diagonal of R and the
+    other three components from off-diagonal sums and differences divided by it, so it never
+    divides by a small number and is exact to rounding at every rotation.
+scalar-last layout
+    ``[x, y, z, s]`` (scipy, ROS, Eigen storage) only through :func:`q2xyzw` and
+    :func:`xyzw2q`; no function guesses the order.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
+from ._ops import assemble, single_entries, single_vector, stack_last
+from .euler import rotation_in
+from .rotations import hom_entries
+
+__all__ = [
+    "q2r",
+    "q2tr",
+    "q2xyzw",
+    "qconj",
+    "qinv",
+    "qnorm",
+    "qqmul",
+    "qunit",
+    "qvmul",
+    "r2q",
+    "xyzw2q",
+]
+
+_ZERO_Q = "q: expected a non-zero quaternion, got one of norm 0"
+
+
+def quat_in(q: object, name: str = "q") -> tuple[Any, tuple[int, ...] | None, Any]:
+    """The four components of ``q`` (floats for a single quaternion), batch and dtype."""
+    e = single_vector(q, 4)
+    if e is not None:
+        return e, None, np.float64
+    a = as_shaped(q, name, (4,))
+    return [a[..., k] for k in range(4)], a.shape[:-1], a.dtype
+
+
+def _nonzero(n2: Any, batch: tuple[int, ...] | None, name: str) -> None:
+    if batch is None:
+        if n2 == 0.0:
+            raise ValueError(_ZERO_Q.replace("q:", f"{name}:", 1))
+    else:
+        raise_where(n2 == 0.0, _ZERO_Q.replace("q:", f"{name}:", 1))
+
+
+# -- rotation matrix <-> quaternion ------------------------------------------------
+
+
+def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
+    """Entries of R(q) for a quaternion scaled by ``s = 2 / |q|²``."""
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    return (
+        *(1.0 - (yy + zz), xy - wz, xz + wy),
+        *(xy + wz, 1.0 - (xx + zz), yz - wx),
+        *(xz - wy, yz + wx, 1.0 - (xx + yy)),
+    )
+
+
+def _q2r(q: object, hom: bool) -> FloatArray:
+    (w, x, y, z), batch, dtype = quat_in(q)
+    n2 = w * w + x * x + y * y + z * z
+    _nonzero(n2, batch, "q")
+    e = _r_entries(w, x, y, z, 2.0 / n2)
+    if hom:
+        return assemble(hom_entries(e, (0.0, 0.0, 0.0)), batch, 4, dtype)
+    return assemble(e, batch, 3, dtype)
+
+
+def q2r(q: object) -> FloatArray:
+    """Rotation matrix of a quaternion ``q = [s, x, y, z]``.
+
+    ``R(q) = I + 2 s [v]x + 2 [v]x²`` for a unit q; any non-zero q is normalised first
+    (``R(λq) = R(q)``), so ``q2r`` always returns a rotation.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Raises
+    ------
+    ValueError
+        For a zero quaternion.
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> q = [np.cos(0.15), np.sin(0.15), 0.0, 0.0]  # 0.3 rad about x
+    >>> bool(np.allclose(pk.q2r(q), pk.rotx(0.3), atol=1e-15))
+    True
+    """
+    return _q2r(q, False)
+
+
+def q2tr(q: object) -> FloatArray:
+    """Homogeneous transform ``[[q2r(q), 0], [0, 1]]`` of a quaternion.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.q2tr([1, 0, 0, 0])[3]
+    array([0., 0., 0., 1.])
+    """
+    return _q2r(q, True)
+
+
+def _k_entries(r: Any) -> tuple[Any, ...]:
+    """The symmetric matrix ``K = 4 q qᵀ`` of a rotation, 16 entries, row-major."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    a, b, c = r32 - r23, r13 - r31, r21 - r12
+    d, e, f = r12 + r21, r13 + r31, r23 + r32
+    return (
+        *(1.0 + r11 + r22 + r33, a, b, c),
+        *(a, 1.0 + r11 - r22 - r33, d, e),
+        *(b, d, 1.0 - r11 + r22 - r33, f),
+        *(c, e, f, 1.0 - r11 - r22 + r33),
+    )
+
+
+def _shepperd_single(r: list[float]) -> list[float]:
+    k = _k_entries(r)
+    diag = (k[0], k[5], k[10], k[15])
+    i = diag.index(max(diag))
+    col = k[4 * i : 4 * i + 4]
+    n = math.sqrt(col[0] * col[0] + col[1] * col[1] + col[2] * col[2] + col[3] * col[3])
+    s = 1.0 / n if col[0] >= 0.0 else -1.0 / n
+    return [col[0] * s, col[1] * s, col[2] * s, col[3] * s]
+
+
+def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
+    k = assemble(_k_entries(r), batch, 4, dtype)
+    i = np.argmax(np.diagonal(k, axis1=-2, axis2=-1), axis=-1)
+    q = np.take_along_axis(k, i[..., None, None], axis=-2)[..., 0, :]
+    n = np.sqrt(np.einsum("...i,...i->...", q, q))
+    q *= (np.where(q[..., 0] >= 0.0, 1.0, -1.0) / n)[..., None]
+    return q
+
+
+def r2q(R: object) -> FloatArray:
+    """Unit quaternion ``[s, x, y, z]`` of a rotation, with ``s >= 0`` (Shepperd's method).
+
+    Column i of ``K = 4 q qᵀ`` (built from sums and differences of the entries of R) is
+    ``4 qᵢ q``; the column with the largest diagonal entry is normalised. This never divides
+    by a small number, so the result is exact to rounding at every rotation, 180 degrees
+    included. A matrix that is orthonormal only approximately gets a unit quaternion all the
+    same.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3) or (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.r2q(pk.rotz(90, unit="deg"))
+    array([0.70710678, 0.        , 0.        , 0.70710678])
+    """
+    r = single_entries(R)
+    if r is not None:
+        return np.array(_shepperd_single(r))
+    r, batch, dtype, _ = rotation_in(R)
+    return _shepperd_batch(r, batch or (), dtype)
+
+
+def shepperd(R: object) -> tuple[Any, tuple[int, ...] | None, Any]:
+    """Quaternion components of ``R`` as floats (single) or arrays (batch), batch, dtype."""
+    r = single_entries(R)
+    if r is not None:
+        return _shepperd_single(r), None, np.float64
+    r, batch, dtype, _ = rotation_in(R)
+    q = _shepperd_batch(r, batch or (), dtype)
+    return [q[..., k] for k in range(4)], batch, dtype
+
+
+# -- quaternion algebra --------------------------------------------------------------
+
+
+def _hamilton(p: Any, q: Any) -> tuple[Any, ...]:
+    s1, x1, y1, z1 = p
+    s2, x2, y2, z2 = q
+    return (
+        s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2,
+        s1 * x2 + x1 * s2 + y1 * z2 - z1 * y2,
+        s1 * y2 + y1 * s2 + z1 * x2 - x1 * z2,
+        s1 * z2 + z1 * s2 + x1 * y2 - y1 * x2,
+    )
+
+
+def qqmul(q1: object, q2: object) -> FloatArray:
+    """Hamilton product ``q1 ⊗ q2 = (s1 s2 - v1·v2, s1 v2 + s2 v1 + v1 × v2)``.
+
+    ``q2r(qqmul(q1, q2)) = q2r(q1) @ q2r(q2)``; the batch shapes broadcast.
+
+    Parameters
+    ----------
+    q1, q2 : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.qqmul([0, 1, 0, 0], [0, 0, 1, 0])  # i j = k
+    array([0., 0., 0., 1.])
+    """
+    p, bp, dp = quat_in(q1, "q1")
+    q, bq, dq = quat_in(q2, "q2")
+    if bp is None and bq is None:
+        return np.array(_hamilton(p, q))
+    batch = broadcast_shapes(bp or (), bq or (), ("q1", "q2"))
+    return stack_last(_hamilton(p, q), batch, np.result_type(dp, dq))
+
+
+def qconj(q: object) -> FloatArray:
+    """Conjugate ``q* = (s, -v)``; the inverse rotation of a unit quaternion.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.qconj([1, 2, 3, 4])
+    array([ 1., -2., -3., -4.])
+    """
+    (w, x, y, z), batch, dtype = quat_in(q)
+    return stack_last((w, -x, -y, -z), batch, dtype)
+
+
+def qnorm(q: object) -> Any:
+    """Norm ``|q| = sqrt(s² + x² + y² + z²)``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    float or ndarray, shape (...)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> float(pk.qnorm([1, 1, 1, 1]))
+    2.0
+    """
+    (w, x, y, z), batch, _ = quat_in(q)
+    if batch is None:
+        return np.float64(math.sqrt(w * w + x * x + y * y + z * z))
+    return np.sqrt(w * w + x * x + y * y + z * z)
+
+
+def qunit(q: object) -> FloatArray:
+    """The unit quaternion ``q / |q|``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        For a zero quaternion.
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.qunit([0, 0, 0, 2])
+    array([0., 0., 0., 1.])
+    """
+    (w, x, y, z), batch, dtype = quat_in(q)
+    n2 = w * w + x * x + y * y + z * z
+    _nonzero(n2, batch, "q")
+    s = 1.0 / (math.sqrt(n2) if batch is None else np.sqrt(n2))
+    return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
+
+
+def qinv(q: object) -> FloatArray:
+    """Inverse ``q⁻¹ = q* / |q|²``, so that ``q ⊗ q⁻¹ = (1, 0, 0, 0)``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        For a zero quaternion.
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.qinv([0, 0, 2, 0])
+    array([ 0. , -0. , -0.5, -0. ])
+    """
+    (w, x, y, z), batch, dtype = quat_in(q)
+    n2 = w * w + x * x + y * y + z * z
+    _nonzero(n2, batch, "q")
+    s = 1.0 / n2
+    return stack_last((w * s, -x * s, -y * s, -z * s), batch, dtype)
+
+
+def _rotate(q: Any, v: Any, s: Any) -> tuple[Any, ...]:
+    """``v' = v + w t + u × t`` with ``t = s (u × v)`` and ``s = 2 / |q|²``."""
+    w, x, y, z = q
+    a, b, c = v
+    tx, ty, tz = s * (y * c - z * b), s * (z * a - x * c), s * (x * b - y * a)
+    return (
+        a + w * tx + (y * tz - z * ty),
+        b + w * ty + (z * tx - x * tz),
+        c + w * tz + (x * ty - y * tx),
+    )
+
+
+def qvmul(q: object, v: object) -> FloatArray:
+    """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
+
+    Any non-zero q rotates by its normalised self; the batch shapes broadcast.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+    v : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        For a zero quaternion.
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> q = [np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)]  # 90 degrees about z
+    >>> pk.qvmul(q, [1, 0, 0]).round(12) + 0.0
+    array([0., 1., 0.])
+    """
+    qe, bq, dq = quat_in(q)
+    ve: Any = single_vector(v, 3)
+    bv: tuple[int, ...] | None = None
+    dv: Any = np.float64
+    if ve is None:
+        a = as_shaped(v, "v", (3,))
+        ve, bv, dv = [a[..., k] for k in range(3)], a.shape[:-1], a.dtype
+    w, x, y, z = qe
+    n2 = w * w + x * x + y * y + z * z
+    _nonzero(n2, bq, "q")
+    out = _rotate(qe, ve, 2.0 / n2)
+    if bq is None and bv is None:
+        return np.array(out)
+    batch = broadcast_shapes(bq or (), bv or (), ("q", "v"))
+    return stack_last(out, batch, np.result_type(dq, dv))
+
+
+def q2xyzw(q: object) -> FloatArray:
+    """Scalar-first ``[s, x, y, z]`` to scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.q2xyzw([1, 2, 3, 4])
+    array([2., 3., 4., 1.])
+    """
+    return as_shaped(q, "q", (4,))[..., [1, 2, 3, 0]]
+
+
+def xyzw2q(q: object) -> FloatArray:
+    """Scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen) to scalar-first ``[s, x, y, z]``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.xyzw2q([2, 3, 4, 1])
+    array([1., 2., 3., 4.])
+    """
+    return as_shaped(q, "q", (4,))[..., [3, 0, 1, 2]]

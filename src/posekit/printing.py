@@ -1,0 +1,94 @@
+"""Text forms of poses, shared by :func:`trprint`, the classes and the command line."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from ._checks import as_real, choice, unit_factor
+from .core.angvec import tr2angvec
+from .core.euler import tr2eul
+from .core.quaternions import r2q
+from .core.rpy import tr2rpy
+
+__all__ = ["trprint"]
+
+ORIENTS = ("rpy/xyz", "rpy/zyx", "eul", "angvec", "quat")
+
+
+def _fmt(values: Iterable[float], fmt: str) -> str:
+    return ", ".join(fmt.format(float(v) + 0.0) for v in values)
+
+
+def _check_fmt(fmt: object) -> str:
+    if not isinstance(fmt, str):
+        raise TypeError(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
+    try:
+        fmt.format(1.0)
+    except (ValueError, IndexError, KeyError) as exc:
+        raise ValueError(
+            f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r} ({exc})"
+        ) from None
+    return fmt
+
+
+def _orientations(R: np.ndarray, orient: str, unit: str, fmt: str) -> list[str]:
+    """The orientation text of each of a stack of rotations ``(N, 3, 3)``."""
+    u = "deg" if unit == "deg" else "rad"
+    if orient == "quat":
+        return [f"quat = ({_fmt(q, fmt)})" for q in r2q(R)]
+    if orient == "angvec":
+        theta, n = tr2angvec(R, unit=unit)
+        return [
+            f"angvec = ({_fmt([t], fmt)} {u} | {_fmt(v, fmt)})"
+            for t, v in zip(theta, n, strict=True)
+        ]
+    if orient == "eul":
+        return [f"eul = ({_fmt(x, fmt)}) {u}" for x in tr2eul(R, unit=unit)]
+    angles = tr2rpy(R, order=orient[4:], unit=unit)
+    return [f"{orient} = ({_fmt(x, fmt)}) {u}" for x in angles]
+
+
+def trprint(T: object, orient: str = "rpy/xyz", unit: str = "rad", fmt: str = "{:.4g}") -> str:
+    """A one-line human-readable form of each pose, e.g. ``t = (1, 2, 3); rpy/xyz = (...)``.
+
+    A 4x4 transform prints its translation and orientation, a 3x3 rotation its orientation;
+    a batch gives one line per pose, in C order, joined by newlines.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4) or (..., 3, 3)
+    orient : {"rpy/xyz", "rpy/zyx", "eul", "angvec", "quat"}
+        How to write the orientation: roll-pitch-yaw in either order (:func:`tr2rpy`), ZYZ
+        Euler angles (:func:`tr2eul`), angle and axis (:func:`tr2angvec`) or the unit
+        quaternion ``(s, x, y, z)`` (:func:`r2q`).
+    unit : {"rad", "deg"}
+        Unit of the angles.
+    fmt : str
+        Format of each number, for ``str.format``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> T = pk.transl(1, 2, 3) @ pk.rpy2tr(10, 20, 30, unit="deg")
+    >>> pk.trprint(T, unit="deg")
+    't = (1, 2, 3); rpy/xyz = (10, 20, 30) deg'
+    >>> pk.trprint(T, orient="angvec", unit="deg", fmt="{:.3f}")
+    't = (1.000, 2.000, 3.000); angvec = (38.630 deg | 0.386, 0.438, 0.812)'
+    """
+    orient = choice(orient, "orient", ORIENTS)
+    unit_factor(unit)
+    fmt = _check_fmt(fmt)
+    a = as_real(T, "T")
+    if a.ndim < 2 or a.shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
+    flat = a.reshape(-1, *a.shape[-2:])
+    lines = _orientations(flat[:, :3, :3], orient, unit, fmt)
+    if a.shape[-1] == 4:
+        lines = [f"t = ({_fmt(t, fmt)}); {o}" for t, o in zip(flat[:, :3, 3], lines, strict=True)]
+    return "\n".join(lines)
