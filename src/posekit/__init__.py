@@ -7,6 +7,7 @@ leading dimensions and exact at every singularity. See ``docs/conventions.md``.
 
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
+from .core.interp import qslerp, trinterp
 from .core.quaternions import (
     q2r,
     q2tr,
@@ -20,6 +21,7 @@ from .core.quaternions import (
     r2q,
     xyzw2q,
 )
+from .core.random import rand_q, rand_r, rand_tr
 from .core.rotations import isrot, rotx, roty, rotz, skew, skewa, trnorm, vex, vexa
 from .core.rpy import rpy2r, rpy2tr, tr2rpy
 from .core.transforms import (
@@ -57,10 +59,14 @@ __all__ = [
     "qinv",
     "qnorm",
     "qqmul",
+    "qslerp",
     "qunit",
     "qvmul",
     "r2q",
     "r2t",
+    "rand_q",
+    "rand_r",
+    "rand_tr",
     "rotx",
     "roty",
     "rotz",
@@ -76,6 +82,7 @@ __all__ = [
     "tr2rpy",
     "tr2rt",
     "transl",
+    "trinterp",
     "trinv",
     "trnorm",
     "trotx",

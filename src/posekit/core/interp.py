@@ -1,0 +1,148 @@
+"""Interpolation of rotations and poses along geodesics.
+
+Glossary
+--------
+slerp
+    Spherical linear interpolation of unit quaternions,
+    ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω`` with ``Ω`` the angle between q0
+    and q1 on the 3-sphere; the rotation turns about one fixed axis at a constant rate,
+    ``q(s) = q0 ⊗ (q0⁻¹ ⊗ q1)^s``.
+shortest
+    q and -q are the same rotation; with ``shortest=True`` q1 is negated when
+    ``q0 · q1 < 0`` so that the path turns by at most 180 degrees.
+pose interpolation
+    ``T(s) = [[R(s), (1 - s) t0 + s t1], [0, 1]]``: rotation by slerp, translation linear.
+broadcasting
+    ``s`` broadcasts against the batch shape of the poses: one pair and ``s`` of shape
+    ``(50,)`` gives 50 poses; N pairs and a scalar ``s`` give N. For every ``s`` against
+    every pair, pass ``s[..., None]``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
+from .quaternions import q2r, qunit, r2q
+
+__all__ = ["qslerp", "trinterp"]
+
+#: Below this angle between q0 and q1 the slerp weights are (1 - s, s) to rounding.
+_LINEAR = 1e-8
+
+
+def _norm(a: Any) -> Any:
+    return np.sqrt(np.einsum("...i,...i->...", a, a))
+
+
+def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArray:
+    """Spherical linear interpolation between unit quaternions.
+
+    ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω``, ``Ω = 2 atan2(|q0 - q1|,
+    |q0 + q1|)`` (accurate at every angle, unlike ``acos(q0 · q1)``). ``q(0) = q0`` and
+    ``q(1) = q1`` exactly; the rotation rate is constant. Inputs are normalised first.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+    s : float or array_like, shape (...)
+        Fraction of the way from q0 to q1; values outside [0, 1] extrapolate.
+    shortest : bool
+        Negate q1 where ``q0 · q1 < 0``, so the path turns by at most 180 degrees.
+
+    Returns
+    -------
+    ndarray, shape (broadcast(s, q0, q1 batch), 4)
+
+    Raises
+    ------
+    ValueError
+        For zero quaternions, or for ``q1 = -q0`` with ``shortest=False`` (a full turn
+        about an undetermined axis).
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> q0, q1 = pk.r2q(np.eye(3)), pk.r2q(pk.rotz(1.0))
+    >>> bool(np.allclose(pk.q2r(pk.qslerp(q0, q1, 0.25)), pk.rotz(0.25), atol=1e-15))
+    True
+    """
+    a = qunit(as_shaped(q0, "q0", (4,)))
+    b = qunit(as_shaped(q1, "q1", (4,)))
+    t = as_real(s, "s")
+    batch = broadcast_shapes(a.shape[:-1], b.shape[:-1], ("q0", "q1"))
+    batch = broadcast_shapes(t.shape, batch, ("s", "q0 and q1"))
+    if shortest:
+        b = np.where((np.einsum("...i,...i->...", a, b) < 0.0)[..., None], -b, b)
+    omega = 2.0 * np.arctan2(_norm(a - b), _norm(a + b))
+    if not shortest:
+        raise_where(
+            omega >= np.pi,
+            "q0 and q1: antipodal with shortest=False, the path is undetermined",
+        )
+    small = omega < _LINEAR
+    so = np.where(small, 1.0, np.sin(omega))
+    w0 = np.where(small, 1.0 - t, np.sin((1.0 - t) * omega) / so)
+    w1 = np.where(small, t, np.sin(t * omega) / so)
+    out = w0[..., None] * a + w1[..., None] * b
+    return np.broadcast_to(out, (*batch, 4)).copy()
+
+
+def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
+    """Interpolate poses: rotation by slerp, translation linearly.
+
+    ``T(s) = [[R(s), (1 - s) t0 + s t1], [0, 1]]`` with ``R(s) = R0 (R0ᵀ R1)^s``; ``T(0)``
+    and ``T(1)`` are T0 and T1 exactly. ``trinterp(T, s)`` (two arguments) interpolates
+    from the identity to T. 3x3 rotations interpolate to 3x3 rotations.
+
+    Parameters
+    ----------
+    T0, T1 : array_like, shape (..., 4, 4) or (..., 3, 3)
+    s : float or array_like, shape (...)
+        Fraction of the way from T0 to T1; broadcasts against the batch shape.
+
+    Returns
+    -------
+    ndarray, shape (broadcast(s, T0, T1 batch), 4, 4) or (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> T = pk.transl(2, 0, 0) @ pk.trotz(1.0)
+    >>> Ts = pk.trinterp(T, np.linspace(0, 1, 5))
+    >>> Ts.shape, Ts[2, :3, 3]
+    ((5, 4, 4), array([1., 0., 0.]))
+    """
+    a0: FloatArray
+    if s is None:
+        s, T1 = T1, T0
+        a1 = as_real(T1, "T")
+        sa = np.asarray(s)
+        if sa.ndim >= 2 and sa.shape[-2:] == a1.shape[-2:]:
+            raise TypeError("trinterp: s is missing (trinterp(T0, T1, s) or trinterp(T, s))")
+        n = a1.shape[-1] if a1.ndim >= 2 else 0
+        a0 = np.eye(n if n in (3, 4) else 4)
+    else:
+        a0, a1 = as_real(T0, "T0"), as_real(T1, "T1")
+    if a0.ndim < 2 or a0.shape[-2:] not in ((3, 3), (4, 4)) or a1.shape[-2:] != a0.shape[-2:]:
+        raise ValueError(
+            "T0, T1: expected both of shape (..., 4, 4) or both (..., 3, 3), got shapes "
+            f"{a0.shape} and {a1.shape}"
+        )
+    t = as_real(s, "s")
+    q = qslerp(r2q(a0), r2q(a1), t)
+    R = q2r(q)
+    batch = R.shape[:-2]
+    if a0.shape[-1] == 3:
+        out = R
+    else:
+        tt = t[..., None]
+        out = np.zeros((*batch, 4, 4), dtype=R.dtype)
+        out[..., :3, :3] = R
+        out[..., :3, 3] = (1.0 - tt) * a0[..., :3, 3] + tt * a1[..., :3, 3]
+        out[..., 3, 3] = 1.0
+    mask = np.broadcast_to(t, batch)[..., None, None]
+    out = np.where(mask == 0.0, a0, out)
+    return np.where(mask == 1.0, a1, out)
