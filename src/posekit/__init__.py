@@ -8,6 +8,7 @@ leading dimensions and exact at every singularity. See ``docs/conventions.md``.
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.interp import qslerp, trinterp
+from .core.lie import tr2adjoint, trexp, trjacl, trjacr, trlog
 from .core.quaternions import (
     q2r,
     q2tr,
@@ -76,14 +77,19 @@ __all__ = [
     "skew",
     "skewa",
     "t2r",
+    "tr2adjoint",
     "tr2angvec",
     "tr2eul",
     "tr2euler",
     "tr2rpy",
     "tr2rt",
     "transl",
+    "trexp",
     "trinterp",
     "trinv",
+    "trjacl",
+    "trjacr",
+    "trlog",
     "trnorm",
     "trotx",
     "troty",

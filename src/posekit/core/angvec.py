@@ -32,15 +32,22 @@ __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
 _ZERO_AXIS = "v: expected a non-zero axis for a non-zero angle, got a zero vector"
 
 
-def _rodrigues(c: Any, s: Any, h: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
-    """Entries of Rodrigues' formula for a unit axis, ``h = 1 - cos θ``."""
-    hx, hy, hz = h * x, h * y, h * z
-    xy, xz, yz = hx * y, hx * z, hy * z
-    sx, sy, sz = s * x, s * y, s * z
+def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
+    """Entries of ``I + a [w]x + b [w]x²`` for ``w = (x, y, z)``, using
+    ``[w]x² = w wᵀ - |w|² I``.
+
+    Rodrigues' formula is ``a = sin θ``, ``b = 1 - cos θ`` with w the unit axis; the
+    exponential map is ``a = sin θ / θ``, ``b = (1 - cos θ) / θ²`` with w the rotation
+    vector.
+    """
+    bx, by, bz = b * x, b * y, b * z
+    xx, yy, zz = bx * x, by * y, bz * z
+    xy, xz, yz = bx * y, bx * z, by * z
+    ax, ay, az = a * x, a * y, a * z
     return (
-        *(c + hx * x, xy - sz, xz + sy),
-        *(xy + sz, c + hy * y, yz - sx),
-        *(xz - sy, yz + sx, c + hz * z),
+        *(1.0 - (yy + zz), xy - az, xz + ay),
+        *(xy + az, 1.0 - (xx + zz), yz - ax),
+        *(xz - ay, yz + ax, 1.0 - (xx + yy)),
     )
 
 
@@ -56,7 +63,7 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
                     raise ValueError(_ZERO_AXIS)
                 n = 1.0
             sh = math.sin(0.5 * t)
-            r = _rodrigues(math.cos(t), math.sin(t), 2.0 * sh * sh, *(x / n for x in e))
+            r = rodrigues(math.sin(t), 2.0 * sh * sh, *(x / n for x in e))
             return matrix_out(r, None, np.float64, hom)
     ta = as_real(theta, "theta") * f
     va = as_shaped(v, "v", (3,))
@@ -71,7 +78,7 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     u = va / np.where(norm == 0.0, 1.0, norm)[..., None]
     sh = np.sin(0.5 * ta)
     dtype = np.result_type(ta, va)
-    r = _rodrigues(np.cos(ta), np.sin(ta), 2.0 * sh * sh, u[..., 0], u[..., 1], u[..., 2])
+    r = rodrigues(np.sin(ta), 2.0 * sh * sh, u[..., 0], u[..., 1], u[..., 2])
     return matrix_out(r, ta.shape, dtype, hom)
 
 

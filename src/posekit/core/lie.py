@@ -1,0 +1,349 @@
+"""Exponential coordinates: the exponential and logarithm of SO(3) and SE(3), the adjoint
+and the Jacobians.
+
+Glossary
+--------
+rotation vector ω
+    ``ω = θ n``, shape ``(..., 3)``; ``[ω]x = skew(ω)`` is its so(3) matrix.
+twist ξ
+    ``ξ = (v, ω)``, translation part first, shape ``(..., 6)``; ``skewa(ξ)`` is its se(3)
+    matrix ``[[ [ω]x, v ], [0, 0]]``.
+exponential
+    ``exp([ω]x) = I + A [ω]x + B [ω]x²`` and ``exp(skewa(ξ)) = [[exp([ω]x), V v], [0, 1]]``
+    with ``V = I + B [ω]x + C [ω]x²``, ``A = sin θ / θ``, ``B = (1 - cos θ) / θ²``,
+    ``C = (θ - sin θ) / θ³``, ``θ = |ω|``.
+logarithm
+    ω is read from the unit quaternion of Shepperd's method, ``θ = 2 atan2(|q_v|, q_s)``,
+    ``ω = θ q_v / |q_v|``: exact to rounding at every angle, 180 degrees included (the
+    ``acos((trace - 1) / 2)`` formula loses 1e-3 rad at π - 1e-7). Then
+    ``v = V⁻¹ t`` with ``V⁻¹ = I - [ω]x / 2 + D [ω]x²``, ``D = (1 - (θ/2) cot(θ/2)) / θ²``.
+Jacobians
+    ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x) ≈ exp(x) exp(J_r(x) δ)``; ``J_l(ω) = V(ω)`` and
+    ``J_r(x) = J_l(-x)``. For SE(3) (Barfoot's ordering, translation first)
+    ``J_l = [[J, Q], [0, J]]``.
+small angles
+    A, B, C, D and the coefficients of Q use their Taylor series below θ = 0.01, where the
+    closed forms divide small differences by small numbers.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._checks import FloatArray, as_real, as_shaped, raise_where
+from ._ops import ArrayOps, Ops, ScalarOps, assemble, single_vector, stack_last
+from .angvec import rodrigues
+from .euler import matrix_out
+from .quaternions import shepperd
+from .rotations import hom_entries, skew, skewa
+
+__all__ = ["tr2adjoint", "trexp", "trjacl", "trjacr", "trlog"]
+
+_SMALL = 1e-2
+
+
+def _cross(a: Any, b: Any) -> tuple[Any, Any, Any]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _abc(theta: Any, xp: Ops) -> tuple[Any, Any, Any]:
+    """``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``."""
+    t2 = theta * theta
+    small = theta < _SMALL
+    ts = xp.where(small, 1.0, theta)
+    s, h = xp.sin(ts), xp.sin(0.5 * ts)
+    a = xp.where(small, 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)), s / ts)
+    b = xp.where(
+        small, 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)), 2 * h * h / (ts * ts)
+    )
+    c = xp.where(
+        small,
+        (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0,
+        (ts - s) / (ts * ts * ts),
+    )
+    return a, b, c
+
+
+def _d(theta: Any, xp: Ops) -> Any:
+    """``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in ``V⁻¹``."""
+    t2 = theta * theta
+    small = theta < _SMALL
+    ts = xp.where(small, 1.0, theta)
+    half = 0.5 * ts
+    direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (ts * ts)
+    series = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
+    return xp.where(small, series, direct)
+
+
+def _vmul(w: Any, u: Any, b: Any, c: Any) -> tuple[Any, Any, Any]:
+    """``u + b (w × u) + c w × (w × u)``: ``V u``, ``V⁻¹ u`` and the Jacobians' action."""
+    wu = _cross(w, u)
+    wwu = _cross(w, wu)
+    return (
+        u[0] + b * wu[0] + c * wwu[0],
+        u[1] + b * wu[1] + c * wwu[1],
+        u[2] + b * wu[2] + c * wwu[2],
+    )
+
+
+# -- input forms ---------------------------------------------------------------------
+
+
+def _tangent(x: object) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
+    """Components of a rotation vector (3) or twist (6), from a vector or a matrix form."""
+    for n in (3, 6):
+        e = single_vector(x, n)
+        if e is not None:
+            return e, None, np.float64, ScalarOps
+    a = as_real(x, "x")
+    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        _check_skew(a, "x")
+        c = [a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]]
+        return c, a.shape[:-2], a.dtype, ArrayOps
+    if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        _check_skew(a[..., :3, :3], "x")
+        raise_where(
+            np.abs(a[..., 3, :]).max(axis=-1) > 0.0,
+            "x: expected an se(3) matrix with bottom row (0, 0, 0, 0)",
+        )
+        c = [a[..., 0, 3], a[..., 1, 3], a[..., 2, 3], a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]]
+        return c, a.shape[:-2], a.dtype, ArrayOps
+    if a.ndim >= 1 and a.shape[-1] in (3, 6):
+        return [a[..., k] for k in range(a.shape[-1])], a.shape[:-1], a.dtype, ArrayOps
+    raise ValueError(
+        f"x: expected shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4), got shape {a.shape}"
+    )
+
+
+def _check_skew(S: FloatArray, name: str) -> None:
+    tol = 1e-5 if S.dtype == np.float32 else 1e-10
+    asym = np.abs(S + np.swapaxes(S, -1, -2)).max(axis=(-2, -1))
+    raise_where(
+        asym > tol * np.maximum(1.0, np.abs(S).max(axis=(-2, -1))),
+        f"{name}: expected skew-symmetric matrices (S = -Sᵀ); for a batch of three "
+        "rotation vectors pass shape (3, 1, 3) or use a (..., 3) array that is not 3x3",
+    )
+
+
+# -- exponential and logarithm -----------------------------------------------------
+
+
+def trexp(x: object) -> FloatArray:
+    """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
+
+    ``trexp(ω) = I + A [ω]x + B [ω]x²`` (Rodrigues) for ``ω`` of shape ``(..., 3)`` or its
+    skew matrix ``(..., 3, 3)``; ``trexp(ξ) = [[trexp(ω), V v], [0, 1]]`` for the twist
+    ``ξ = (v, ω)`` of shape ``(..., 6)`` or its se(3) matrix ``(..., 4, 4)``. The trailing
+    shape decides; a ``(..., 3, 3)`` input must be skew-symmetric.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3) or (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> bool(np.allclose(pk.trexp([0, 0, 0.3]), pk.rotz(0.3), atol=1e-15))
+    True
+    >>> pk.trexp([1, 2, 3, 0, 0, 0])[:3, 3]
+    array([1., 2., 3.])
+    """
+    c, batch, dtype, xp = _tangent(x)
+    w = c[-3:]
+    theta = xp.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    a, b, cc = _abc(theta, xp)
+    r = rodrigues(a, b, *w)
+    if len(c) == 3:
+        return matrix_out(r, batch, dtype, False)
+    t = _vmul(w, c[:3], b, cc)
+    return assemble(hom_entries(r, t), batch, 4, dtype)
+
+
+def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
+    """Rotation vector of a unit quaternion with ``s >= 0``, and its angle."""
+    w, x, y, z = q
+    n = xp.sqrt(x * x + y * y + z * z)
+    theta = 2.0 * xp.atan2(n, w)
+    k = xp.where(n > 0.0, theta / xp.where(n > 0.0, n, 1.0), 2.0)
+    return (k * x, k * y, k * z), theta
+
+
+def trlog(T: object, twist: bool = False) -> FloatArray:
+    """Logarithm of SO(3) or SE(3): the inverse of :func:`trexp`.
+
+    For a rotation: ``[ω]x`` with ``|ω| = θ ∈ [0, π]`` (or ω with ``twist=True``). For a
+    transform: ``skewa(ξ)``, ``ξ = (v, ω)``, ``v = V⁻¹ t`` (or ξ with ``twist=True``).
+    Exact to rounding near 0 and near π.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 3, 3) or (..., 4, 4)
+    twist : bool
+        Return the vector form, ``(..., 3)`` or ``(..., 6)``, instead of the matrix.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3), (..., 4, 4), (..., 3) or (..., 6)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.trlog(pk.rotx(0.3), twist=True)
+    array([0.3, 0. , 0. ])
+    >>> pk.trlog(pk.transl(1, 2, 3), twist=True)
+    array([1., 2., 3., 0., 0., 0.])
+    """
+    q, batch, dtype = shepperd(T)
+    xp = ScalarOps if batch is None else ArrayOps
+    w, theta = _so3_log(q, xp)
+    a: Any = np.asarray(T)  # validated by shepperd
+    if a.shape[-1] == 4:
+        t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
+        v = _vmul(w, t, -0.5, _d(theta, xp))
+        xi = stack_last((*v, *w), batch, dtype)
+        return xi if twist else skewa(xi)
+    om = stack_last(w, batch, dtype)
+    return om if twist else skew(om)
+
+
+# -- adjoint and Jacobians ---------------------------------------------------------
+
+
+def tr2adjoint(T: object) -> FloatArray:
+    """Adjoint of SE(3) (6x6) or SO(3) (3x3), for twists ordered ``(v, ω)``.
+
+    ``Ad(T) = [[R, [t]x R], [0, R]]``, so that ``T skewa(ξ) T⁻¹ = skewa(Ad(T) ξ)``; the
+    adjoint of a rotation is R itself.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4) or (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 6, 6) or (..., 3, 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> pk.tr2adjoint(pk.transl(1, 0, 0))[1]
+    array([ 0.,  1.,  0.,  0.,  0., -1.])
+    """
+    a = as_real(T, "T")
+    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        return a.copy()
+    a = as_shaped(a, "T", (4, 4), alt="(..., 3, 3)")
+    R, t = a[..., :3, :3], a[..., :3, 3]
+    out = np.zeros((*a.shape[:-2], 6, 6), dtype=a.dtype)
+    out[..., :3, :3] = R
+    out[..., 3:, 3:] = R
+    out[..., :3, 3:] = np.matmul(skew(t), R)
+    return out
+
+
+def _so3_jac(w: FloatArray, left: bool, inv: bool) -> FloatArray:
+    theta = np.sqrt(np.einsum("...i,...i->...", w, w))
+    if inv:
+        a, b = (-0.5 if left else 0.5), _d(theta, ArrayOps)
+    else:
+        _, b1, c1 = _abc(theta, ArrayOps)
+        a, b = (b1 if left else -b1), c1
+    return assemble(rodrigues(a, b, w[..., 0], w[..., 1], w[..., 2]), w.shape[:-1], 3, w.dtype)
+
+
+def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
+    """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian."""
+    theta = np.sqrt(np.einsum("...i,...i->...", phi, phi))
+    t2 = theta * theta
+    small = theta < _SMALL
+    ts2 = np.where(small, 1.0, t2)
+    _, b, c = _abc(theta, ArrayOps)
+    c3 = np.where(small, 1 / 24 - t2 / 720 + t2 * t2 / 40320, (0.5 - b) / ts2)
+    c4 = np.where(small, 1 / 120 - t2 / 2520 + t2 * t2 / 120960, (3.0 * c - b) / (2.0 * ts2))
+    P, Rh = skew(phi), skew(rho)
+    PR, RP = P @ Rh, Rh @ P
+    PRP = P @ RP
+    k = (..., None, None)
+    return (
+        0.5 * Rh
+        + c[k] * (PR + RP + PRP)
+        + c3[k] * (P @ PR + RP @ P - 3.0 * PRP)
+        + c4[k] * (PRP @ P + P @ PRP)
+    )
+
+
+def _jac(x: object, left: bool, inv: bool) -> FloatArray:
+    a = as_real(x, "x")
+    if a.ndim < 1 or a.shape[-1] not in (3, 6):
+        raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")
+    if a.shape[-1] == 3:
+        return _so3_jac(a, left, inv)
+    rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
+    J = _so3_jac(phi, True, inv)
+    Q = _q_matrix(rho, phi)
+    out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
+    out[..., :3, :3] = J
+    out[..., 3:, 3:] = J
+    out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    return out
+
+
+def trjacl(x: object, inv: bool = False) -> FloatArray:
+    """Left Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)``.
+
+    SO(3), ``x = ω``: ``J_l = I + B [ω]x + C [ω]x²`` and
+    ``J_l⁻¹ = I - [ω]x / 2 + D [ω]x²``. SE(3), ``x = ξ = (v, ω)``:
+    ``J_l = [[J_l(ω), Q(v, ω)], [0, J_l(ω)]]`` (Barfoot's Q) and
+    ``J_l⁻¹ = [[J⁻¹, -J⁻¹ Q J⁻¹], [0, J⁻¹]]``.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 3) or (..., 6)
+        Rotation vector or twist.
+    inv : bool
+        Return the inverse Jacobian.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3) or (..., 6, 6)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> w = np.array([0.1, -0.2, 0.3])
+    >>> bool(np.allclose(pk.trjacl(w) @ pk.trjacl(w, inv=True), np.eye(3), atol=1e-15))
+    True
+    """
+    return _jac(x, True, inv)
+
+
+def trjacr(x: object, inv: bool = False) -> FloatArray:
+    """Right Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
+
+    ``J_r(x) = J_l(-x)``; see :func:`trjacl`.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., 3) or (..., 6)
+        Rotation vector or twist.
+    inv : bool
+        Return the inverse Jacobian.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3) or (..., 6, 6)
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> w = np.array([0.1, -0.2, 0.3])
+    >>> bool(np.allclose(pk.trjacr(w), pk.trjacl(-w), atol=1e-16))
+    True
+    """
+    return _jac(x, False, inv)
