@@ -6,6 +6,7 @@ leading dimensions and exact at every singularity. See ``docs/conventions.md``.
 """
 
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
+from .core.average import angdiff, angdist, qmean, trmean
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.interp import qslerp, trinterp
 from .core.lie import tr2adjoint, trexp, trjacl, trjacr, trlog
@@ -42,6 +43,8 @@ from .core.twovec import oa2r, oa2tr
 from .printing import trprint
 
 __all__ = [
+    "angdiff",
+    "angdist",
     "angvec2r",
     "angvec2tr",
     "eul2r",
@@ -58,6 +61,7 @@ __all__ = [
     "q2xyzw",
     "qconj",
     "qinv",
+    "qmean",
     "qnorm",
     "qqmul",
     "qslerp",
@@ -90,6 +94,7 @@ __all__ = [
     "trjacl",
     "trjacr",
     "trlog",
+    "trmean",
     "trnorm",
     "trotx",
     "troty",
