@@ -18,16 +18,55 @@ from .._checks import FAST_SCALARS, FloatArray
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
+F64 = np.dtype(np.float64)
+
+
+def _wrap_scalar(a: float) -> float:
+    if a > PI:
+        return a - TWO_PI
+    if a <= -PI:
+        return a + TWO_PI
+    return a
+
+
+def _wrap_array(a: Any) -> Any:
+    a = np.where(a > PI, a - TWO_PI, a)
+    return np.where(a <= -PI, a + TWO_PI, a)
+
+
+def _polar_scalar(y: float, x: float, tol: float) -> tuple[float, float, float, float]:
+    n = math.hypot(x, y)
+    if n <= tol:
+        return n, 0.0, 1.0, 0.0
+    a = math.atan2(y, x)
+    return n, (PI if a <= -PI else a), x / n, y / n
+
+
+def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
+    n = np.hypot(x, y)
+    small = n <= tol
+    safe = np.where(small, 1.0, n)
+    a = np.where(small, 0.0, np.arctan2(y, x))
+    a = np.where(a <= -PI, PI, a)
+    return n, a, np.where(small, 1.0, x / safe), np.where(small, 0.0, y / safe)
 
 
 class ScalarOps:
-    """Operations on Python floats, for the single-pose fast path."""
+    """Operations on Python floats, for the single-pose fast path.
+
+    Besides the elementary functions: ``wrap(a)`` maps an angle in (-3π, 3π] into
+    (-π, π]; ``polar(y, x, tol)`` gives ``(r, θ, cos θ, sin θ)`` of the point (x, y) with
+    θ in (-π, π], and ``(r, 0, 1, 0)`` where ``r <= tol``.
+    """
 
     atan2 = staticmethod(math.atan2)
     hypot = staticmethod(math.hypot)
     sqrt = staticmethod(math.sqrt)
     cos = staticmethod(math.cos)
     sin = staticmethod(math.sin)
+
+    wrap = staticmethod(_wrap_scalar)
+    polar = staticmethod(_polar_scalar)
 
     @staticmethod
     def where(cond: Any, a: Any, b: Any) -> Any:
@@ -43,16 +82,12 @@ class ArrayOps:
     cos = staticmethod(np.cos)
     sin = staticmethod(np.sin)
     where = staticmethod(np.where)
+    wrap = staticmethod(_wrap_array)
+    polar = staticmethod(_polar_array)
 
 
 #: The namespace a formula computes with: :class:`ScalarOps` or :class:`ArrayOps`.
 Ops = Any
-
-
-def wrap_pi(a: Any, xp: Ops) -> Any:
-    """Map an angle in (-3 pi, 3 pi] into (-pi, pi]."""
-    a = xp.where(a > PI, a - TWO_PI, a)
-    return xp.where(a <= -PI, a + TWO_PI, a)
 
 
 def assemble(
@@ -64,7 +99,7 @@ def assemble(
     ``batch`` or a Python number.
     """
     if batch is None:
-        return np.array(entries, dtype=np.float64).reshape(n, n)
+        return np.array(entries).reshape(n, n)
     out = np.empty((*batch, n * n), dtype=dtype)
     for k, e in enumerate(entries):
         out[..., k] = e
@@ -74,7 +109,7 @@ def assemble(
 def stack_last(entries: Sequence[Any], batch: tuple[int, ...] | None, dtype: Any) -> FloatArray:
     """Build an ``(*batch, len(entries))`` array (or a 1-D array when ``batch`` is None)."""
     if batch is None:
-        return np.array(entries, dtype=np.float64)
+        return np.array(entries)
     out = np.empty((*batch, len(entries)), dtype=dtype)
     for k, e in enumerate(entries):
         out[..., k] = e
@@ -93,11 +128,12 @@ def single_entries(m: object) -> list[float] | None:
     cheaply (other types, dtypes, shapes, non-finite entries), and the caller then takes
     the validated batched path.
     """
-    if type(m) is not np.ndarray or m.dtype != np.float64:
+    if type(m) is not np.ndarray or m.dtype is not F64:
         return None
-    if m.shape == (3, 3):
+    shape = m.shape
+    if shape == (3, 3):
         r: list[float] = m.ravel().tolist()
-    elif m.shape == (4, 4):
+    elif shape == (4, 4):
         r = m[:3, :3].ravel().tolist()
     else:
         return None
@@ -110,7 +146,7 @@ def single_vector(v: object, n: int) -> list[float] | None:
     """The ``n`` entries of a single finite float vector (ndarray, list or tuple), else None."""
     t = type(v)
     if t is np.ndarray:
-        if v.shape != (n,) or v.dtype != np.float64:  # type: ignore[attr-defined]
+        if v.shape != (n,) or v.dtype is not F64:  # type: ignore[attr-defined]
             return None
         e: list[float] = v.tolist()  # type: ignore[attr-defined]
     elif (t is list or t is tuple) and len(v) == n:  # type: ignore[arg-type]
@@ -122,3 +158,35 @@ def single_vector(v: object, n: int) -> list[float] | None:
     if not math.isfinite(sum(e)):
         return None
     return e
+
+
+_SAFE_SQUARES = {np.dtype(np.float64): (1e-280, 1e280), np.dtype(np.float32): (1e-30, 1e30)}
+
+
+def scaled(c: Sequence[Any], batch: tuple[int, ...] | None) -> tuple[list[Any], Any, Any]:
+    """Components rescaled so that their squared norm neither underflows nor overflows.
+
+    Returns ``(c', n2, m)`` with ``c = m c'`` and ``n2 = |c'|²``; ``m`` is 1 wherever the
+    squared norm of ``c`` is safely representable (and for zero vectors), so the common
+    case costs one range check. Scale-invariant formulas use ``c'`` and ``n2``; norms are
+    ``m sqrt(n2)``.
+    """
+    if batch is None:
+        n2 = sum(x * x for x in c)
+        if 1e-280 <= n2 <= 1e280 or not any(c):
+            return list(c), n2, 1.0
+        m = max(abs(x) for x in c)
+        u = [x / m for x in c]
+        return u, sum(x * x for x in u), m
+    with np.errstate(over="ignore"):
+        n2 = sum(x * x for x in c)
+    lo, hi = _SAFE_SQUARES.get(np.asarray(n2).dtype, (1e-280, 1e280))
+    bad = ~((n2 >= lo) & (n2 <= hi))
+    if not np.any(bad):
+        return list(c), n2, 1.0
+    m = np.abs(c[0])
+    for x in c[1:]:
+        m = np.maximum(m, np.abs(x))
+    m = np.where(bad & (m > 0.0), m, 1.0)
+    u = [x / m for x in c]
+    return u, sum(x * x for x in u), m

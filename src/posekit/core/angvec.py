@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
-from ._ops import ArrayOps, Ops, ScalarOps, single_vector
+from ._ops import scaled, single_vector, stack_last
 from .euler import matrix_out
 from .quaternions import shepperd
 
@@ -57,29 +57,29 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     if type(theta) in FAST_SCALARS and e is not None:
         t = float(theta) * f  # type: ignore[arg-type]
         if math.isfinite(t):
-            n = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-            if n == 0.0:
+            e, n2, _ = scaled(e, None)
+            if n2 == 0.0:
                 if t != 0.0:
                     raise ValueError(_ZERO_AXIS)
-                n = 1.0
+                n2 = 1.0
+            n = math.sqrt(n2)
             sh = math.sin(0.5 * t)
-            r = rodrigues(math.sin(t), 2.0 * sh * sh, *(x / n for x in e))
+            r = rodrigues(math.sin(t), 2.0 * sh * sh, e[0] / n, e[1] / n, e[2] / n)
             return matrix_out(r, None, np.float64, hom)
     ta = as_real(theta, "theta") * f
     va = as_shaped(v, "v", (3,))
-    norm = np.sqrt(np.einsum("...i,...i->...", va, va))
     try:
-        ta, norm = np.broadcast_arrays(ta, norm)
+        batch = np.broadcast_shapes(ta.shape, va.shape[:-1])
     except ValueError:
         raise ValueError(
             f"theta and v: batch shapes {ta.shape} and {va.shape[:-1]} do not broadcast"
         ) from None
-    raise_where((norm == 0.0) & (ta != 0.0), _ZERO_AXIS)
-    u = va / np.where(norm == 0.0, 1.0, norm)[..., None]
+    c, n2, _ = scaled([va[..., k] for k in range(3)], va.shape[:-1])
+    raise_where((n2 == 0.0) & (ta != 0.0), _ZERO_AXIS)
+    na = np.sqrt(np.where(n2 == 0.0, 1.0, n2))
     sh = np.sin(0.5 * ta)
-    dtype = np.result_type(ta, va)
-    r = rodrigues(np.sin(ta), 2.0 * sh * sh, u[..., 0], u[..., 1], u[..., 2])
-    return matrix_out(r, ta.shape, dtype, hom)
+    r = rodrigues(np.sin(ta), 2.0 * sh * sh, c[0] / na, c[1] / na, c[2] / na)
+    return matrix_out(r, batch, np.result_type(ta, va), hom)
 
 
 def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
@@ -136,13 +136,6 @@ def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, True)
 
 
-def _angle_axis(q: Any, xp: Ops) -> tuple[Any, Any]:
-    """``θ = 2 atan2(|v|, s)`` and ``|v|`` of a unit quaternion with ``s >= 0``."""
-    w, x, y, z = q
-    n = xp.sqrt(x * x + y * y + z * z)
-    return 2.0 * xp.atan2(n, w), n
-
-
 def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     """Angle and unit axis ``(θ, n)`` of a rotation, ``R = angvec2r(θ, n)``.
 
@@ -167,13 +160,16 @@ def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     >>> float(theta), n
     (0.5, array([0., 1., 0.]))
     """
-    f = unit_factor(unit)
-    q, batch, _ = shepperd(R)
+    f = 1.0 if unit == "rad" else unit_factor(unit)
+    q, batch, dtype = shepperd(R)
+    (x, y, z), n2, m = scaled(q[1:], batch)
     if batch is None:
-        theta, n = _angle_axis(q, ScalarOps)
-        k = 1.0 / n if n > 0.0 else 0.0
-        return np.float64(theta / f), np.array((q[1] * k, q[2] * k, q[3] * k))
-    theta, n = _angle_axis(q, ArrayOps)
-    k = np.where(n > 0.0, 1.0, 0.0) / np.where(n > 0.0, n, 1.0)
-    axis = np.stack((q[1] * k, q[2] * k, q[3] * k), axis=-1)
+        n = math.sqrt(n2)
+        d = n if n > 0.0 else 1.0
+        angle = 2.0 * math.atan2(m * n, q[0])
+        return np.float64(angle / f), np.array((x / d, y / d, z / d))
+    na = np.sqrt(n2)
+    theta = 2.0 * np.arctan2(m * na, q[0])
+    da = np.where(na > 0.0, na, 1.0)
+    axis = stack_last((x / da, y / da, z / da), batch, dtype)
     return (theta / f if f != 1.0 else theta), axis

@@ -22,7 +22,7 @@ import numpy as np
 
 from .._checks import FloatArray, as_real, as_rotation_part, as_shaped, raise_where, unit_factor
 from .angvec import tr2angvec
-from .quaternions import q2r, r2q
+from .quaternions import q2r, qunit, r2q
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
@@ -86,9 +86,7 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     a = as_shaped(q, "q", (4,))
     axes = _axes(axis, a.ndim - 1)
     w = _weights(weights, a.shape[:-1], axes)
-    n = np.sqrt(np.einsum("...i,...i->...", a, a))
-    raise_where(n == 0.0, "q: expected non-zero quaternions, got one of norm 0")
-    u = a / n[..., None]
+    u = qunit(a)
     M = np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes)
     vals, vecs = np.linalg.eigh(M)
     raise_where(

@@ -32,8 +32,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_rotation_part, choice, three, unit_factor
-from ._ops import PI, ArrayOps, Ops, ScalarOps, assemble, entries, single_entries, stack_last
-from ._ops import wrap_pi as _wrap
+from ._ops import F64, PI, ArrayOps, Ops, ScalarOps, assemble, entries, single_entries, stack_last
 from .rotations import hom_entries
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
@@ -71,36 +70,24 @@ def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any,
     """Angles of ``Rz(a) Ry(b) Rz(c)``, b in [0, pi]; at lock a = 0 (or c = 0)."""
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     if not zero_last:
-        sb = xp.hypot(r13, r23)
-        sing = sb <= tol
-        a = xp.where(sing, 0.0, xp.atan2(r23, r13))
-        ca, sa = xp.cos(a), xp.sin(a)
-        c = xp.atan2(ca * r21 - sa * r11, ca * r22 - sa * r12)
+        sb, a, ca, sa = xp.polar(r23, r13, tol)
+        c = xp.wrap(xp.atan2(ca * r21 - sa * r11, ca * r22 - sa * r12))
     else:
-        sb = xp.hypot(r31, r32)
-        sing = sb <= tol
-        c = xp.where(sing, 0.0, xp.atan2(r32, -r31))
-        cc, sc = xp.cos(c), xp.sin(c)
-        a = xp.atan2(-(sc * r11 + cc * r12), sc * r21 + cc * r22)
-    return _wrap(a, xp), xp.atan2(sb, r33), _wrap(c, xp)
+        sb, c, cc, sc = xp.polar(r32, -r31, tol)
+        a = xp.wrap(xp.atan2(-(sc * r11 + cc * r12), sc * r21 + cc * r22))
+    return a, xp.atan2(sb, r33), c
 
 
 def _xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
     """Angles of ``Rx(a) Ry(b) Rz(c)``, b in [-pi/2, pi/2]; at lock a = 0 (or c = 0)."""
-    r11, r12, r13, r21, r22, _, r31, r32, r33 = r
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     if not zero_last:
-        cb = xp.hypot(r[5], r33)
-        sing = cb <= tol
-        a = xp.where(sing, 0.0, xp.atan2(-r[5], r33))
-        ca, sa = xp.cos(a), xp.sin(a)
-        c = xp.atan2(ca * r21 + sa * r31, ca * r22 + sa * r32)
+        cb, a, ca, sa = xp.polar(-r23, r33, tol)
+        c = xp.wrap(xp.atan2(ca * r21 + sa * r31, ca * r22 + sa * r32))
     else:
-        cb = xp.hypot(r11, r12)
-        sing = cb <= tol
-        c = xp.where(sing, 0.0, xp.atan2(-r12, r11))
-        cc, sc = xp.cos(c), xp.sin(c)
-        a = xp.atan2(sc * r31 + cc * r32, sc * r21 + cc * r22)
-    return _wrap(a, xp), xp.atan2(r13, cb), _wrap(c, xp)
+        cb, c, cc, sc = xp.polar(-r12, r11, tol)
+        a = xp.wrap(xp.atan2(sc * r31 + cc * r32, sc * r21 + cc * r22))
+    return a, xp.atan2(r13, cb), c
 
 
 # -- reduction of any sequence to a canonical one -------------------------------------
@@ -140,7 +127,7 @@ class _Plan:
             r = [r[i] if s > 0 else -r[i] for i, s in self.read]
         a, b, c = self.angles(r, zero_last, tol, xp)
         if self.third < 0:
-            c = _wrap(0.0 - c, xp)
+            c = xp.wrap(0.0 - c)
         return a, b, c
 
 
@@ -186,17 +173,20 @@ def angles_in(
 
     Single angles come back as Python floats (batch None) for the fast path.
     """
-    f = unit_factor(unit)
-    if len(args) == 3 and all(type(v) in FAST_SCALARS for v in args):
-        a, b, c = (float(v) * f for v in args)  # type: ignore[arg-type]
-        if math.isfinite(a + b + c):
+    f = 1.0 if unit == "rad" else unit_factor(unit)
+    if len(args) == 3:
+        a, b, c = args
+        fast = type(a) in FAST_SCALARS and type(b) in FAST_SCALARS and type(c) in FAST_SCALARS
+    elif len(args) == 1 and type(args[0]) is np.ndarray and args[0].shape == (3,):
+        a, b, c = args[0].tolist()
+        fast = args[0].dtype is F64
+    else:
+        fast = False
+    if fast:
+        if f != 1.0:
+            a, b, c = a * f, b * f, c * f  # type: ignore[operator]
+        if math.isfinite(a + b + c):  # type: ignore[operator]
             return a, b, c, None, np.float64, ScalarOps
-    elif len(args) == 1:
-        v = args[0]
-        if type(v) is np.ndarray and v.shape == (3,) and v.dtype == np.float64:
-            a, b, c = (x * f for x in v.tolist())
-            if math.isfinite(a + b + c):
-                return a, b, c, None, np.float64, ScalarOps
     x, y, z = three(args, names)
     if f != 1.0:
         x, y, z = x * f, y * f, z * f
@@ -207,9 +197,10 @@ def angles_out(
     a: Any, b: Any, c: Any, batch: tuple[int, ...] | None, dtype: Any, unit: str
 ) -> FloatArray:
     """Stack three angles into ``(..., 3)``, converted from radians to ``unit``."""
-    f = unit_factor(unit)
-    if f != 1.0:
-        g = 1.0 / f
+    if batch is None and unit == "rad":
+        return np.array((a, b, c))
+    if unit != "rad":
+        g = 1.0 / unit_factor(unit)
         a, b, c = a * g, b * g, c * g
     return stack_last((a, b, c), batch, dtype)
 
@@ -223,9 +214,14 @@ def rotation_in(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None
     return entries(a), a.shape[:-2], a.dtype, ArrayOps
 
 
+_LOCK_TOL: dict[Any, float] = {}
+for _t in (np.float32, np.float64):
+    _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 10.0 * float(np.finfo(_t).eps)
+
+
 def lock_tol(dtype: Any) -> float:
     """Below this sine (cosine) of the middle angle a sequence is at gimbal lock."""
-    return 10.0 * float(np.finfo(dtype).eps)
+    return _LOCK_TOL[dtype]
 
 
 def matrix_out(
@@ -319,8 +315,8 @@ def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     a, b, c = ZYZ.extract(r, False, tol, xp)
     if flip:
         moved = xp.hypot(r[2], r[5]) > tol
-        a = xp.where(moved, _wrap(a + PI, xp), a)
-        c = xp.where(moved, _wrap(c + PI, xp), c)
+        a = xp.where(moved, xp.wrap(a + PI), a)
+        c = xp.where(moved, xp.wrap(c + PI), c)
         b = -b
     return angles_out(a, b, c, batch, dtype, unit)
 
@@ -418,6 +414,8 @@ def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
     return angles_out(a, b, c, batch, dtype, unit)
 
 
-def order_choice(order: object) -> str:
-    """Validate a roll-pitch-yaw ``order``."""
-    return choice(order, "order", ("xyz", "zyx"))
+def order_choice(order: object) -> bool:
+    """Validate a roll-pitch-yaw ``order``: True for ``"xyz"``, False for ``"zyx"``."""
+    if order == "xyz":
+        return True
+    return choice(order, "order", ("xyz", "zyx")) == "xyz"

@@ -20,12 +20,13 @@ scalar-last layout
 from __future__ import annotations
 
 import math
+from operator import itemgetter
 from typing import Any
 
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import assemble, single_entries, single_vector, stack_last
+from ._ops import assemble, scaled, single_entries, single_vector, stack_last
 from .euler import rotation_in
 from .rotations import hom_entries
 
@@ -80,8 +81,8 @@ def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
 
 
 def _q2r(q: object, hom: bool) -> FloatArray:
-    (w, x, y, z), batch, dtype = quat_in(q)
-    n2 = w * w + x * x + y * y + z * z
+    c, batch, dtype = quat_in(q)
+    (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, "q")
     e = _r_entries(w, x, y, z, 2.0 / n2)
     if hom:
@@ -138,33 +139,44 @@ def q2tr(q: object) -> FloatArray:
     return _q2r(q, True)
 
 
-def _k_entries(r: Any) -> tuple[Any, ...]:
-    """The symmetric matrix ``K = 4 q qᵀ`` of a rotation, 16 entries, row-major."""
+def _k_values(r: Any) -> tuple[Any, ...]:
+    """The ten distinct entries of the symmetric ``K = 4 q qᵀ`` of a rotation.
+
+    The four diagonal entries ``4s², 4x², 4y², 4z²`` first, then the off-diagonal ones
+    ``4sx, 4sy, 4sz, 4xy, 4xz, 4yz``; column k of K is ``_K_COLUMNS[k]`` of these.
+    """
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
-    a, b, c = r32 - r23, r13 - r31, r21 - r12
-    d, e, f = r12 + r21, r13 + r31, r23 + r32
     return (
-        *(1.0 + r11 + r22 + r33, a, b, c),
-        *(a, 1.0 + r11 - r22 - r33, d, e),
-        *(b, d, 1.0 - r11 + r22 - r33, f),
-        *(c, e, f, 1.0 - r11 - r22 + r33),
+        1.0 + r11 + r22 + r33,
+        1.0 + r11 - r22 - r33,
+        1.0 - r11 + r22 - r33,
+        1.0 - r11 - r22 + r33,
+        r32 - r23,
+        r13 - r31,
+        r21 - r12,
+        r12 + r21,
+        r13 + r31,
+        r23 + r32,
     )
 
 
+_K_COLUMNS = ((0, 4, 5, 6), (4, 1, 7, 8), (5, 7, 2, 9), (6, 8, 9, 3))
+_K_PICK = tuple(itemgetter(*c) for c in _K_COLUMNS)
+
+
 def _shepperd_single(r: list[float]) -> list[float]:
-    k = _k_entries(r)
-    diag = (k[0], k[5], k[10], k[15])
-    i = diag.index(max(diag))
-    col = k[4 * i : 4 * i + 4]
-    n = math.sqrt(col[0] * col[0] + col[1] * col[1] + col[2] * col[2] + col[3] * col[3])
-    s = 1.0 / n if col[0] >= 0.0 else -1.0 / n
-    return [col[0] * s, col[1] * s, col[2] * s, col[3] * s]
+    k = _k_values(r)
+    d = k[:4]
+    s, x, y, z = _K_PICK[d.index(max(d))](k)
+    n = math.sqrt(s * s + x * x + y * y + z * z)
+    f = 1.0 / n if s >= 0.0 else -1.0 / n
+    return [s * f, x * f, y * f, z * f]
 
 
 def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
-    k = assemble(_k_entries(r), batch, 4, dtype)
-    i = np.argmax(np.diagonal(k, axis1=-2, axis2=-1), axis=-1)
-    q = np.take_along_axis(k, i[..., None, None], axis=-2)[..., 0, :]
+    k = stack_last(_k_values(r), batch, dtype)
+    cols = np.array(_K_COLUMNS)[np.argmax(k[..., :4], axis=-1)]
+    q = np.take_along_axis(k, cols, axis=-1)
     n = np.sqrt(np.einsum("...i,...i->...", q, q))
     q *= (np.where(q[..., 0] >= 0.0, 1.0, -1.0) / n)[..., None]
     return q
@@ -289,10 +301,11 @@ def qnorm(q: object) -> Any:
     >>> float(pk.qnorm([1, 1, 1, 1]))
     2.0
     """
-    (w, x, y, z), batch, _ = quat_in(q)
+    c, batch, _ = quat_in(q)
+    _, n2, m = scaled(c, batch)
     if batch is None:
-        return np.float64(math.sqrt(w * w + x * x + y * y + z * z))
-    return np.sqrt(w * w + x * x + y * y + z * z)
+        return np.float64(m * math.sqrt(n2))
+    return m * np.sqrt(n2)
 
 
 def qunit(q: object) -> FloatArray:
@@ -317,8 +330,8 @@ def qunit(q: object) -> FloatArray:
     >>> pk.qunit([0, 0, 0, 2])
     array([0., 0., 0., 1.])
     """
-    (w, x, y, z), batch, dtype = quat_in(q)
-    n2 = w * w + x * x + y * y + z * z
+    c, batch, dtype = quat_in(q)
+    (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, "q")
     s = 1.0 / (math.sqrt(n2) if batch is None else np.sqrt(n2))
     return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
@@ -346,10 +359,10 @@ def qinv(q: object) -> FloatArray:
     >>> pk.qinv([0, 0, 2, 0])
     array([ 0. , -0. , -0.5, -0. ])
     """
-    (w, x, y, z), batch, dtype = quat_in(q)
-    n2 = w * w + x * x + y * y + z * z
+    c, batch, dtype = quat_in(q)
+    (w, x, y, z), n2, m = scaled(c, batch)
     _nonzero(n2, batch, "q")
-    s = 1.0 / n2
+    s = 1.0 / n2 / m
     return stack_last((w * s, -x * s, -y * s, -z * s), batch, dtype)
 
 
@@ -398,8 +411,7 @@ def qvmul(q: object, v: object) -> FloatArray:
     if ve is None:
         a = as_shaped(v, "v", (3,))
         ve, bv, dv = [a[..., k] for k in range(3)], a.shape[:-1], a.dtype
-    w, x, y, z = qe
-    n2 = w * w + x * x + y * y + z * z
+    qe, n2, _ = scaled(qe, bq)
     _nonzero(n2, bq, "q")
     out = _rotate(qe, ve, 2.0 / n2)
     if bq is None and bv is None:

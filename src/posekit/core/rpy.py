@@ -31,9 +31,9 @@ _ZYX = plan("ZYX")[0]
 
 
 def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArray:
-    order = order_choice(order)
+    xyz = order_choice(order)
     r, p, y, batch, dtype, xp = angles_in(args, unit, ("roll", "pitch", "yaw"))
-    e = XYZ.matrix(r, p, y, xp) if order == "xyz" else _ZYX.matrix(y, p, r, xp)
+    e = XYZ.matrix(r, p, y, xp) if xyz else _ZYX.matrix(y, p, r, xp)
     return matrix_out(e, batch, dtype, hom)
 
 
@@ -110,10 +110,10 @@ def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     >>> pk.tr2rpy(pk.rpy2r(0.1, 0.2, 0.3, order="zyx"), order="zyx")
     array([0.1, 0.2, 0.3])
     """
-    order = order_choice(order)
+    xyz = order_choice(order)
     r, batch, dtype, xp = rotation_in(R)
     tol = lock_tol(dtype)
-    if order == "xyz":
+    if xyz:
         roll, pitch, yaw = XYZ.extract(r, False, tol, xp)
     else:
         yaw, pitch, roll = _ZYX.extract(r, True, tol, xp)

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
+from ._ops import scaled
 from .euler import matrix_out
 
 __all__ = ["oa2r", "oa2tr"]
@@ -26,41 +27,34 @@ __all__ = ["oa2r", "oa2tr"]
 PARALLEL_TOL = 1e-10
 
 
-def _cross(u: Any, v: Any) -> Any:
-    return np.stack(
-        (
-            u[..., 1] * v[..., 2] - u[..., 2] * v[..., 1],
-            u[..., 2] * v[..., 0] - u[..., 0] * v[..., 2],
-            u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0],
-        ),
-        axis=-1,
-    )
+def _cross(u: Any, v: Any) -> tuple[Any, Any, Any]:
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
 
 
-def _norm(u: Any) -> Any:
-    return np.sqrt(np.einsum("...i,...i->...", u, u))
+def _unit(v: FloatArray, name: str) -> list[Any]:
+    c, n2, _ = scaled([v[..., k] for k in range(3)], v.shape[:-1])
+    raise_where(n2 == 0.0, f"{name}: expected a non-zero vector, got a zero vector")
+    n = np.sqrt(n2)
+    return [x / n for x in c]
 
 
 def _oa(o: object, a: object, hom: bool) -> FloatArray:
     ov = as_shaped(o, "o", (3,))
     av = as_shaped(a, "a", (3,))
     batch = broadcast_shapes(ov.shape[:-1], av.shape[:-1], ("o", "a"))
-    no, na = _norm(ov), _norm(av)
-    raise_where(no == 0.0, "o: expected a non-zero vector, got a zero vector")
-    raise_where(na == 0.0, "a: expected a non-zero vector, got a zero vector")
-    ah = av / na[..., None]
-    n = _cross(ov, ah)
-    nn = _norm(n)
+    ou, ah = _unit(ov, "o"), _unit(av, "a")
+    n = _cross(ou, ah)
+    d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]  # rounding; removed for orthogonality
+    n = (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
+    nn = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
     raise_where(
-        nn <= PARALLEL_TOL * no,
+        nn <= PARALLEL_TOL,
         f"o and a: expected non-parallel vectors, got vectors parallel to within "
         f"{PARALLEL_TOL:g} rad",
     )
-    n = n / nn[..., None]
-    ah, n = np.broadcast_arrays(ah, n)
+    n = (n[0] / nn, n[1] / nn, n[2] / nn)
     op = _cross(ah, n)
-    cols = (n, op, ah)
-    e = tuple(cols[j][..., i] for i in range(3) for j in range(3))
+    e = (n[0], op[0], ah[0], n[1], op[1], ah[1], n[2], op[2], ah[2])
     return matrix_out(e, batch, np.result_type(ov, av), hom)
 
 
