@@ -26,7 +26,7 @@ def _check_fmt(fmt: object) -> str:
         raise TypeError(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
     try:
         fmt.format(1.0)
-    except (ValueError, IndexError, KeyError) as exc:
+    except (ValueError, IndexError, KeyError, TypeError, AttributeError) as exc:
         raise ValueError(
             f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r} ({exc})"
         ) from None

@@ -134,7 +134,10 @@ def single_entries(m: object) -> list[float] | None:
     if shape == (3, 3):
         r: list[float] = m.ravel().tolist()
     elif shape == (4, 4):
-        r = m[:3, :3].ravel().tolist()
+        t = m.ravel().tolist()
+        if not math.isfinite(sum(t)):
+            return None
+        return [t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]]
     else:
         return None
     if not math.isfinite(sum(r)):

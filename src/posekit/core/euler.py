@@ -216,7 +216,7 @@ def rotation_in(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None
 
 _LOCK_TOL: dict[Any, float] = {}
 for _t in (np.float32, np.float64):
-    _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 10.0 * float(np.finfo(_t).eps)
+    _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 4.0 * float(np.finfo(_t).eps)
 
 
 def lock_tol(dtype: Any) -> float:

@@ -411,12 +411,14 @@ def qvmul(q: object, v: object) -> FloatArray:
     if ve is None:
         a = as_shaped(v, "v", (3,))
         ve, bv, dv = [a[..., k] for k in range(3)], a.shape[:-1], a.dtype
+    batch = None
+    if bq is not None or bv is not None:
+        batch = broadcast_shapes(bq or (), bv or (), ("q", "v"))
     qe, n2, _ = scaled(qe, bq)
     _nonzero(n2, bq, "q")
     out = _rotate(qe, ve, 2.0 / n2)
-    if bq is None and bv is None:
+    if batch is None:
         return np.array(out)
-    batch = broadcast_shapes(bq or (), bv or (), ("q", "v"))
     return stack_last(out, batch, np.result_type(dq, dv))
 
 

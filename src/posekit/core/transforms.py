@@ -158,7 +158,11 @@ def r2t(R: object) -> FloatArray:
     >>> pk.r2t(pk.rotz(0.1))[3]
     array([0., 0., 0., 1.])
     """
-    return rt2tr(R, (0.0, 0.0, 0.0))
+    r = as_shaped(R, "R", (3, 3))
+    out = np.zeros((*r.shape[:-2], 4, 4), dtype=r.dtype)
+    out[..., :3, :3] = r
+    out[..., 3, 3] = 1.0
+    return out
 
 
 def t2r(T: object) -> FloatArray:
