@@ -25,11 +25,13 @@ def _check_fmt(fmt: object) -> str:
     if not isinstance(fmt, str):
         raise TypeError(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
     try:
-        fmt.format(1.0)
+        shows_value = fmt.format(1.0) != fmt.format(2.0)
     except (ValueError, IndexError, KeyError, TypeError, AttributeError) as exc:
         raise ValueError(
             f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r} ({exc})"
         ) from None
+    if not shows_value:
+        raise ValueError(f"fmt: expected a format string that shows the number, got {fmt!r}")
     return fmt
 
 
@@ -71,6 +73,12 @@ def trprint(T: object, orient: str = "rpy/xyz", unit: str = "rad", fmt: str = "{
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``orient`` or ``unit``, a ``fmt`` that does not format a number, or
+        ``T`` of another shape.
 
     Examples
     --------
