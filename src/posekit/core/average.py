@@ -189,4 +189,5 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     half = np.pi / unit_factor(unit)
     d = as_real(a, "a") - as_real(b, "b")
     out = half - np.mod(half - d, 2.0 * half)
+    out = np.where(out <= -half, out + 2.0 * half, out)  # mod may round up to 2 half
     return out if out.ndim else np.float64(out)

@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
-from .quaternions import q2r, qunit, r2q
+from .._checks import FloatArray, as_real, broadcast_shapes, raise_where
+from .quaternions import q2r, r2q, unit_quaternion
 
 __all__ = ["qslerp", "trinterp"]
 
@@ -69,11 +69,11 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
     >>> bool(np.allclose(pk.q2r(pk.qslerp(q0, q1, 0.25)), pk.rotz(0.25), atol=1e-15))
     True
     """
-    a = qunit(as_shaped(q0, "q0", (4,)))
-    b = qunit(as_shaped(q1, "q1", (4,)))
+    a = unit_quaternion(q0, "q0")
+    b = unit_quaternion(q1, "q1")
     t = as_real(s, "s")
     batch = broadcast_shapes(a.shape[:-1], b.shape[:-1], ("q0", "q1"))
-    batch = broadcast_shapes(t.shape, batch, ("s", "q0 and q1"))
+    batch = broadcast_shapes(t.shape, batch, ("s", "the poses"))
     if shortest:
         b = np.where((np.einsum("...i,...i->...", a, b) < 0.0)[..., None], -b, b)
     omega = 2.0 * np.arctan2(_norm(a - b), _norm(a + b))

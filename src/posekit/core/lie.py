@@ -22,12 +22,13 @@ Jacobians
     ``J_r(x) = J_l(-x)``. For SE(3) (Barfoot's ordering, translation first)
     ``J_l = [[J, Q], [0, J]]``.
 small angles
-    A, B, C, D and the coefficients of Q use their Taylor series below θ = 0.01, where the
+    A, B, C, D and the coefficients of Q use their Taylor series below θ = 0.1, where the
     closed forms divide small differences by small numbers.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -41,7 +42,34 @@ from .rotations import hom_entries, skew, skewa
 
 __all__ = ["tr2adjoint", "trexp", "trjacl", "trjacr", "trlog"]
 
-_SMALL = 1e-2
+#: Below this angle the coefficients are summed from their Taylor series in θ², whose
+#: truncation error there is below 1e-20; above it the closed forms lose at most
+#: ``eps / θ²`` relative, which the powers of θ they multiply bring back to rounding.
+_SMALL = 0.1
+
+
+def _taylor(term: Any) -> tuple[float, ...]:
+    return tuple(term(k) for k in range(7))
+
+
+_A = _taylor(lambda k: (-1) ** k / math.factorial(2 * k + 1))
+_B = _taylor(lambda k: (-1) ** k / math.factorial(2 * k + 2))
+_C = _taylor(lambda k: (-1) ** k / math.factorial(2 * k + 3))
+_C3 = _taylor(lambda k: (-1) ** k / math.factorial(2 * k + 4))
+_C4 = _taylor(lambda k: (-1) ** k * (k + 1) / math.factorial(2 * k + 5))
+#: |B_2k| / (2k)! for k = 1..7, the series of D.
+_D = tuple(
+    b / math.factorial(2 * k)
+    for k, b in enumerate((1 / 6, 1 / 30, 1 / 42, 1 / 30, 5 / 66, 691 / 2730, 7 / 6), start=1)
+)
+
+
+def _series(t2: Any, coeffs: tuple[float, ...]) -> Any:
+    """``Σ coeffs[k] t2^k`` by Horner's rule."""
+    out = coeffs[-1]
+    for c in coeffs[-2::-1]:
+        out = out * t2 + c
+    return out
 
 
 def _cross(a: Any, b: Any) -> tuple[Any, Any, Any]:
@@ -54,27 +82,19 @@ def _abc(theta: Any, xp: Ops) -> tuple[Any, Any, Any]:
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
     s, h = xp.sin(ts), xp.sin(0.5 * ts)
-    a = xp.where(small, 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)), s / ts)
-    b = xp.where(
-        small, 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)), 2 * h * h / (ts * ts)
-    )
-    c = xp.where(
-        small,
-        (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))) / 6.0,
-        (ts - s) / (ts * ts * ts),
-    )
+    a = xp.where(small, _series(t2, _A), s / ts)
+    b = xp.where(small, _series(t2, _B), 2.0 * h * h / (ts * ts))
+    c = xp.where(small, _series(t2, _C), (ts - s) / (ts * ts * ts))
     return a, b, c
 
 
 def _d(theta: Any, xp: Ops) -> Any:
     """``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in ``V⁻¹``."""
-    t2 = theta * theta
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
     half = 0.5 * ts
     direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (ts * ts)
-    series = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 + t2 * t2 * t2 / 1209600.0
-    return xp.where(small, series, direct)
+    return xp.where(small, _series(theta * theta, _D), direct)
 
 
 def _vmul(w: Any, u: Any, b: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -199,7 +219,7 @@ def trlog(T: object, twist: bool = False) -> FloatArray:
     >>> pk.trlog(pk.transl(1, 2, 3), twist=True)
     array([1., 2., 3., 0., 0., 0.])
     """
-    q, batch, dtype = shepperd(T)
+    q, batch, dtype = shepperd(T, "T")
     xp = ScalarOps if batch is None else ArrayOps
     w, theta = _so3_log(q, xp)
     a: Any = np.asarray(T)  # validated by shepperd
@@ -264,8 +284,8 @@ def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
     small = theta < _SMALL
     ts2 = np.where(small, 1.0, t2)
     _, b, c = _abc(theta, ArrayOps)
-    c3 = np.where(small, 1 / 24 - t2 / 720 + t2 * t2 / 40320, (0.5 - b) / ts2)
-    c4 = np.where(small, 1 / 120 - t2 / 2520 + t2 * t2 / 120960, (3.0 * c - b) / (2.0 * ts2))
+    c3 = np.where(small, _series(t2, _C3), (0.5 - b) / ts2)
+    c4 = np.where(small, _series(t2, _C4), (3.0 * c - b) / (2.0 * ts2))
     P, Rh = skew(phi), skew(rho)
     PR, RP = P @ Rh, Rh @ P
     PRP = P @ RP

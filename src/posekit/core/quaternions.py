@@ -212,12 +212,12 @@ def r2q(R: object) -> FloatArray:
     return _shepperd_batch(r, batch or (), dtype)
 
 
-def shepperd(R: object) -> tuple[Any, tuple[int, ...] | None, Any]:
+def shepperd(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None, Any]:
     """Quaternion components of ``R`` as floats (single) or arrays (batch), batch, dtype."""
     r = single_entries(R)
     if r is not None:
         return _shepperd_single(r), None, np.float64
-    r, batch, dtype, _ = rotation_in(R)
+    r, batch, dtype, _ = rotation_in(R, name)
     q = _shepperd_batch(r, batch or (), dtype)
     return [q[..., k] for k in range(4)], batch, dtype
 
@@ -330,9 +330,14 @@ def qunit(q: object) -> FloatArray:
     >>> pk.qunit([0, 0, 0, 2])
     array([0., 0., 0., 1.])
     """
-    c, batch, dtype = quat_in(q)
+    return unit_quaternion(q, "q")
+
+
+def unit_quaternion(q: object, name: str) -> FloatArray:
+    """:func:`qunit` with errors that name the argument ``name``."""
+    c, batch, dtype = quat_in(q, name)
     (w, x, y, z), n2, _ = scaled(c, batch)
-    _nonzero(n2, batch, "q")
+    _nonzero(n2, batch, name)
     s = 1.0 / (math.sqrt(n2) if batch is None else np.sqrt(n2))
     return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
 
