@@ -41,8 +41,15 @@ from .core.transforms import (
 )
 from .core.twovec import oa2r, oa2tr
 from .printing import trprint
+from .quaternion import Quaternion, UnitQuaternion
+from .se3 import SE3
+from .so3 import SO3
 
 __all__ = [
+    "SE3",
+    "SO3",
+    "Quaternion",
+    "UnitQuaternion",
     "angdiff",
     "angdist",
     "angvec2r",

@@ -1,0 +1,665 @@
+"""The shared base of the pose classes: one read-only array with leading batch dimensions.
+
+Glossary
+--------
+batch shape
+    The leading dimensions of the wrapped array, ``obj.shape``: ``()`` for a single pose,
+    ``(N,)`` for N poses, any ``(N, M, ...)``. The trailing dimensions are the
+    representation's: ``(3, 3)`` (SO3), ``(4, 4)`` (SE3), ``(4,)`` (quaternions).
+immutability
+    The wrapped array is read-only and never a view of a caller's writable array; the
+    classes have ``__slots__`` and no setters. Operations build new objects through ``_wrap``, which
+    takes ownership of a freshly computed array without validating it again.
+no maths here
+    A method validates its arguments, calls a function of :mod:`posekit.core` and wraps
+    the result. Composition is the core's convention itself, the matrix product ``A @ B``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+
+from ._checks import FloatArray, _shape_str, describe
+from .core.angvec import angvec2r, angvec2tr, tr2angvec
+from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
+from .core.random import batch_shape
+from .core.rotations import default_atol, orthonormality_error, rotx, roty, rotz
+from .core.rpy import rpy2r, rpy2tr, tr2rpy
+from .core.transforms import trotx, troty, trotz
+from .core.twovec import oa2r, oa2tr
+
+_B = TypeVar("_B", bound="Batched")
+
+_new = object.__new__
+_HTML_ESCAPES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;"})
+
+
+def _rebuild(cls: type[_B], data: FloatArray) -> _B:
+    """Unpickle: wrap the pickled array (already a private copy)."""
+    return cls._wrap(data)
+
+
+def _nested(x: list[Any], indent: int) -> str:
+    """Nested lists of floats as text that reads back exactly, one innermost row a line."""
+    if not x or not isinstance(x[0], list):
+        return "[" + ", ".join(repr(v) for v in x) + "]"
+    sep = ",\n" + " " * (indent + 1)
+    return "[" + sep.join(_nested(e, indent + 1) for e in x) + "]"
+
+
+def scipy_rotation() -> Any:
+    """``scipy.spatial.transform.Rotation``, imported on first use."""
+    from scipy.spatial.transform import Rotation  # type: ignore[import-untyped]
+
+    return Rotation
+
+
+def owned_copy(a: FloatArray, source: object) -> FloatArray:
+    """``a`` as an array the caller may keep: copied unless it is already a private one.
+
+    ``a`` came from ``source`` through :func:`posekit._checks.as_real`, which returns the
+    input itself, a view of it, or (for lists and integer arrays) a new array.
+    """
+    if a is source or a.base is not None:
+        return a.copy()
+    return a
+
+
+def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
+    """Index of the first true element of ``bad`` and its text for a message."""
+    b = np.asarray(bad)
+    if b.ndim == 0:
+        return (), ""
+    i = tuple(int(k) for k in np.argwhere(b)[0])
+    return i, f" (at batch index {i})"
+
+
+def check_rotations(
+    R: FloatArray, name: str, atol: float | None, what: str = "a rotation matrix"
+) -> None:
+    """Raise ``ValueError``, saying by how much, unless every R is a rotation (``isrot``)."""
+    tol = default_atol(R, atol)
+    err = orthonormality_error(R)
+    det = np.linalg.det(R)
+    bad = ~((err <= tol) & (det > 0.0))
+    if np.any(bad):
+        i, where = first_bad(bad)
+        d = float(det[i])
+        kind = " (a reflection, not a rotation)" if d < 0.0 and err[i] <= tol else ""
+        raise ValueError(
+            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0), "
+            f"got max |RᵀR - I| = {float(err[i]):.3g} and det R = {d:.6g}{kind}{where}"
+        )
+
+
+class Batched:
+    """A batch of group elements held as one read-only NumPy array.
+
+    Subclasses set ``_trail`` (the trailing shape of one element), ``_unit`` (the identity
+    element) and ``_double_cover`` (whether ``q`` and ``-q`` are the same element).
+    """
+
+    __slots__ = ("_data",)
+    #: NumPy defers binary operators to these classes, so ``array * pose`` is a TypeError.
+    __array_ufunc__ = None
+    _trail: ClassVar[tuple[int, ...]] = ()
+    _unit: ClassVar[FloatArray]
+    _double_cover: ClassVar[bool] = False
+    _data: FloatArray
+
+    @classmethod
+    def _wrap(cls: type[_B], a: FloatArray) -> _B:
+        """Take ownership of the new array ``a`` (no validation, no copy)."""
+        a.setflags(write=False)
+        obj = _new(cls)
+        obj._data = a
+        return obj
+
+    # -- the array and the batch ------------------------------------------------------
+
+    @property
+    def A(self) -> FloatArray:
+        """The wrapped array (read-only), shape ``(*shape, *trailing)``."""
+        return self._data
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The batch shape: ``()`` for a single pose."""
+        a = self._data
+        return a.shape[: a.ndim - len(self._trail)]
+
+    def __len__(self) -> int:
+        a = self._data
+        if a.ndim == len(self._trail):
+            raise TypeError(f"len() of a single {type(self).__name__}: its batch shape is ()")
+        return a.shape[0]
+
+    def __bool__(self) -> bool:
+        return True
+
+    def __iter__(self: _B) -> Iterator[_B]:
+        a = self._data
+        if a.ndim == len(self._trail):
+            raise TypeError(f"iteration over a single {type(self).__name__}: its batch shape is ()")
+        wrap = type(self)._wrap
+        return (wrap(x) for x in a)
+
+    def __getitem__(self: _B, index: Any) -> _B:
+        key = index if isinstance(index, tuple) else (index,)
+        rest = (slice(None),) * len(self._trail)
+        try:
+            out = self._data[key + rest]
+        except IndexError as exc:
+            raise IndexError(
+                f"index {index!r} does not apply to a {type(self).__name__} of batch shape "
+                f"{_shape_str(self.shape)}: {exc}"
+            ) from None
+        return type(self)._wrap(out)
+
+    @classmethod
+    def concatenate(cls: type[_B], items: Iterable[_B]) -> _B:
+        """Join objects along the first batch axis; a single one counts as a batch of one.
+
+        As ``scipy.spatial.transform.Rotation.concatenate``: shapes ``()`` and ``(3,)``
+        give ``(4,)``; ``(2, 5)`` and ``(1, 5)`` give ``(3, 5)``.
+
+        Parameters
+        ----------
+        items : iterable of objects of this class
+
+        Returns
+        -------
+        object of this class, batch shape ``(N, ...)``
+
+        Raises
+        ------
+        TypeError
+            For an item of another class.
+        ValueError
+            For no items, or batch shapes that differ beyond their first axis.
+
+        Examples
+        --------
+        >>> from posekit import SE3
+        >>> SE3.concatenate([SE3.Tx(1.0), SE3.Ty([1.0, 2.0])]).shape
+        (3,)
+        """
+        objs = list(items)
+        if not objs:
+            raise ValueError(f"items: expected at least one {cls.__name__}, got none")
+        for k, p in enumerate(objs):
+            if type(p) is not cls:
+                raise TypeError(f"items[{k}]: expected {cls.__name__}, got {describe(p)}")
+        parts = [p._data if p.shape else p._data[None] for p in objs]
+        try:
+            out = np.concatenate(parts, axis=0)
+        except ValueError:
+            shapes = ", ".join(_shape_str(p.shape) for p in objs)
+            raise ValueError(
+                f"items: batch shapes {shapes} do not join along the first axis"
+            ) from None
+        return cls._wrap(out)
+
+    @classmethod
+    def identity(cls: type[_B], shape: int | tuple[int, ...] = ()) -> _B:
+        """The identity element, repeated over the batch shape ``shape``.
+
+        Parameters
+        ----------
+        shape : int or tuple of int
+
+        Returns
+        -------
+        object of this class, batch shape ``shape``
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.identity(3).shape, SO3.identity() == SO3()
+        ((3,), True)
+        """
+        return cls._wrap(np.broadcast_to(cls._unit, (*batch_shape(shape), *cls._trail)).copy())
+
+    # -- comparison ---------------------------------------------------------------------
+
+    def _pair(self, other: object, what: str) -> tuple[FloatArray, FloatArray]:
+        if type(other) is not type(self):
+            raise TypeError(f"other: expected {type(self).__name__}, got {describe(other)}")
+        a, b = self._data, other._data
+        k = len(self._trail)
+        try:
+            np.broadcast_shapes(a.shape[: a.ndim - k], b.shape[: b.ndim - k])
+        except ValueError:
+            raise ValueError(
+                f"{what}: batch shapes {_shape_str(self.shape)} and "
+                f"{_shape_str(other.shape)} do not broadcast"
+            ) from None
+        return a, b
+
+    def _axes(self) -> tuple[int, ...]:
+        return tuple(range(-len(self._trail), 0))
+
+    def __eq__(self, other: object) -> Any:
+        """Exact equality per pose (``q`` and ``-q`` are equal unit quaternions)."""
+        if type(other) is not type(self):
+            return NotImplemented
+        a, b = self._pair(other, "==")
+        eq = (a == b).all(axis=self._axes())
+        if self._double_cover:
+            eq |= (a == -b).all(axis=self._axes())
+        return eq if eq.ndim else bool(eq)
+
+    def __ne__(self, other: object) -> Any:
+        eq = self.__eq__(other)
+        if eq is NotImplemented:
+            return eq
+        return ~eq if isinstance(eq, np.ndarray) else not eq
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def isclose(self, other: object, atol: float | None = None) -> Any:
+        """Whether each pose equals ``other``'s to within ``atol``, elementwise.
+
+        ``max |A - B| <= atol`` over the entries of each pose (for unit quaternions the
+        smaller of ``max |q1 - q2|`` and ``max |q1 + q2|``: ``q`` and ``-q`` are one
+        rotation). Batch shapes broadcast.
+
+        Parameters
+        ----------
+        other : object of the same class
+        atol : float, optional
+            Default 1e-10 (float64) or 1e-5 (float32).
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.Rx(0.3).isclose(SO3.Rx(0.3 + 1e-12)), SO3.Rx(0.3) == SO3.Rx(0.3 + 1e-12)
+        (True, False)
+        """
+        a, b = self._pair(other, "isclose")
+        tol = default_atol(a, atol)
+        err = np.abs(a - b).max(axis=self._axes())
+        if self._double_cover:
+            err = np.minimum(err, np.abs(a + b).max(axis=self._axes()))
+        ok = err <= tol
+        return ok if ok.ndim else bool(ok)
+
+    # -- text, pickling, copying --------------------------------------------------------
+
+    def __repr__(self) -> str:
+        name = type(self).__name__
+        a = self._data
+        if a.size == 0:
+            return f"{name}.identity({self.shape!r})"
+        prefix = f"{name}(array("
+        if a.size > int(np.get_printoptions()["threshold"]):
+            body = np.array2string(a, separator=", ", prefix=prefix)  # summarised, like NumPy
+        else:
+            body = _nested(a.tolist(), len(prefix))
+        dtype = "" if a.dtype == np.float64 else f", dtype={a.dtype}"
+        return f"{prefix}{body}{dtype}))"
+
+    def _str_single(self) -> str:
+        return np.array2string(self._data + 0.0, precision=4, suppress_small=True)
+
+    def _str_lines(self, flat: FloatArray) -> list[str]:
+        """One line per element of ``flat`` (shape ``(n, *trailing)``): its entries."""
+        return [", ".join(f"{v + 0.0:.4g}" for v in x.ravel().tolist()) for x in flat]
+
+    def __str__(self) -> str:
+        shape = self.shape
+        if not shape:
+            return self._str_single()
+        n = int(np.prod(shape))
+        if n == 0:
+            return repr(self)
+        opts = np.get_printoptions()
+        edge = int(opts["edgeitems"])
+        pick = np.arange(n)
+        if n > int(opts["threshold"]) and n > 2 * edge:
+            pick = np.concatenate((pick[:edge], pick[n - edge :]))
+        flat = self._data.reshape(n, *self._trail)[pick]
+        labels = np.stack(np.unravel_index(pick, shape), axis=-1).tolist()
+        lines = [
+            f"[{', '.join(map(str, i))}]: {s}"
+            for i, s in zip(labels, self._str_lines(flat), strict=True)
+        ]
+        if len(pick) < n:
+            lines.insert(edge, "...")
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        title = type(self).__name__
+        if self.shape:
+            title += f", batch shape {_shape_str(self.shape)}"
+        return f"<pre>{title}\n{str(self).translate(_HTML_ESCAPES)}</pre>"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_rebuild, (type(self), np.array(self._data)))
+
+    def __copy__(self: _B) -> _B:
+        return self
+
+    def __deepcopy__(self: _B, memo: dict[int, Any]) -> _B:
+        return self
+
+
+NUMBERS = (int, float, complex, np.number)
+POINTS = (np.ndarray, list, tuple)
+
+
+def operand_error(left: object, op: str, right: object) -> TypeError:
+    """The TypeError of a pose operator with an operand it does not take."""
+    a, b = describe(left), describe(right)
+    if isinstance(left, NUMBERS) or isinstance(right, NUMBERS):
+        return TypeError(f"{a} {op} {b}: poses do not scale by numbers")
+    if isinstance(left, Batched) and isinstance(right, Batched):
+        return TypeError(
+            f"{a} {op} {b}: only poses of the same class compose; convert one first "
+            "(SE3(R), SE3(q), SO3(q), T.SO3(), R.UnitQuaternion())"
+        )
+    if isinstance(left, POINTS):
+        return TypeError(f"{a} {op} {b}: points go on the right, pose * points")
+    if op == "@" and isinstance(right, POINTS):
+        return TypeError(f"{a} @ {b}: @ composes poses; transform points with pose * points")
+    return TypeError(f"{a} {op} {b}: expected a {a} or points of shape (..., 3)")
+
+
+_R = TypeVar("_R", bound="Rotations")
+
+
+class Rotations(Batched):
+    """What SO3, SE3 and UnitQuaternion share: construction from and conversion to angles.
+
+    Two hooks adapt it to a class: ``_from_rotation`` wraps the core's rotation matrices
+    (``_hom``: the core's 4x4 functions are called instead), ``_rotation`` gives the
+    matrices (3x3, or 4x4 whose rotation part the core reads) to convert.
+    """
+
+    __slots__ = ()
+    _hom: ClassVar[bool] = False
+
+    @classmethod
+    def _from_rotation(cls: type[_R], R: FloatArray) -> _R:
+        return cls._wrap(R)
+
+    def _rotation(self) -> FloatArray:
+        return self._data
+
+    # -- constructors from rotation parameters ------------------------------------------
+
+    @classmethod
+    def Rx(cls: type[_R], theta: object, unit: str = "rad") -> _R:
+        """Rotation about the x-axis, ``Rx(θ)`` (:func:`~posekit.rotx`, :func:`~posekit.trotx`).
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (...)
+            One angle per pose.
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SE3, SO3
+        >>> SO3.Rx([0.1, 0.2, 0.3]).shape, SE3.Rx(90, unit="deg").t
+        ((3,), array([0., 0., 0.]))
+        """
+        return cls._from_rotation((trotx if cls._hom else rotx)(theta, unit))
+
+    @classmethod
+    def Ry(cls: type[_R], theta: object, unit: str = "rad") -> _R:
+        """Rotation about the y-axis, ``Ry(θ)`` (:func:`~posekit.roty`, :func:`~posekit.troty`).
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (...)
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> (SO3.Ry(0.3) * SO3.Ry(0.2)).isclose(SO3.Ry(0.5))
+        True
+        """
+        return cls._from_rotation((troty if cls._hom else roty)(theta, unit))
+
+    @classmethod
+    def Rz(cls: type[_R], theta: object, unit: str = "rad") -> _R:
+        """Rotation about the z-axis, ``Rz(θ)`` (:func:`~posekit.rotz`, :func:`~posekit.trotz`).
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (...)
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> print(UnitQuaternion.Rz(90, unit="deg"))
+        0.7071 << 0, 0, 0.7071 >>
+        """
+        return cls._from_rotation((trotz if cls._hom else rotz)(theta, unit))
+
+    @classmethod
+    def Eul(cls: type[_R], *angles: object, unit: str = "rad") -> _R:
+        """From ZYZ Euler angles, ``Rz(φ) Ry(θ) Rz(ψ)`` (:func:`~posekit.eul2r`).
+
+        Parameters
+        ----------
+        *angles : phi, theta, psi (floats or broadcastable arrays), or one array (..., 3)
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SE3
+        >>> SE3.Eul([[0.1, 0.2, 0.3], [0.0, 0.5, 0.0]]).eul()
+        array([[0.1, 0.2, 0.3],
+               [0. , 0.5, 0. ]])
+        """
+        return cls._from_rotation((eul2tr if cls._hom else eul2r)(*angles, unit=unit))
+
+    @classmethod
+    def RPY(cls: type[_R], *angles: object, order: str = "xyz", unit: str = "rad") -> _R:
+        """From roll, pitch and yaw (:func:`~posekit.rpy2r`).
+
+        ``order="xyz"``: ``Rx(roll) Ry(pitch) Rz(yaw)``; ``order="zyx"``:
+        ``Rz(yaw) Ry(pitch) Rx(roll)``.
+
+        Parameters
+        ----------
+        *angles : roll, pitch, yaw (floats or broadcastable arrays), or one array (..., 3)
+        order : {"xyz", "zyx"}
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion.RPY(10, 20, 30, order="zyx", unit="deg").rpy(order="zyx", unit="deg")
+        array([10., 20., 30.])
+        """
+        f = rpy2tr if cls._hom else rpy2r
+        return cls._from_rotation(f(*angles, order=order, unit=unit))
+
+    @classmethod
+    def Euler(cls: type[_R], seq: str, *angles: object, unit: str = "rad") -> _R:
+        """From the angles of any Euler/Cardan sequence (:func:`~posekit.euler2r`).
+
+        ``"ABC"`` (intrinsic) is ``R_A(a) R_B(b) R_C(c)``; ``"abc"`` (extrinsic) is
+        ``R_C(c) R_B(b) R_A(a)``.
+
+        Parameters
+        ----------
+        seq : str
+            Three axis letters, e.g. ``"ZYX"``, ``"xyz"``, ``"ZXZ"``.
+        *angles : a, b, c (floats or broadcastable arrays), or one array (..., 3)
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.Euler("ZYX", 0.1, 0.2, 0.3).isclose(SO3.Rz(0.1) * SO3.Ry(0.2) * SO3.Rx(0.3))
+        True
+        """
+        return cls._from_rotation((euler2tr if cls._hom else euler2r)(seq, *angles, unit=unit))
+
+    @classmethod
+    def OA(cls: type[_R], o: object, a: object) -> _R:
+        """From orientation and approach vectors, ``R = [n o' â]`` (:func:`~posekit.oa2r`).
+
+        Parameters
+        ----------
+        o : array_like, shape (..., 3)
+            Orientation vector, the frame's y direction (need not be perpendicular to a).
+        a : array_like, shape (..., 3)
+            Approach vector, the frame's z direction.
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.OA([0, 1, 0], [0, 0, 1]) == SO3()
+        True
+        """
+        return cls._from_rotation((oa2tr if cls._hom else oa2r)(o, a))
+
+    @classmethod
+    def AngVec(cls: type[_R], theta: object, v: object, unit: str = "rad") -> _R:
+        """Rotation by ``theta`` about the axis ``v``, Rodrigues (:func:`~posekit.angvec2r`).
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (...)
+        v : array_like, shape (..., 3)
+            Axis, any non-zero length.
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        SO3, SE3 or UnitQuaternion, batch shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.AngVec(0.3, [0, 0, 2]).isclose(SO3.Rz(0.3))
+        True
+        """
+        return cls._from_rotation((angvec2tr if cls._hom else angvec2r)(theta, v, unit))
+
+    # -- conversions to angles ------------------------------------------------------------
+
+    def eul(self, flip: bool = False, unit: str = "rad") -> FloatArray:
+        """ZYZ Euler angles ``(φ, θ, ψ)`` of the rotation (:func:`~posekit.tr2eul`).
+
+        Parameters
+        ----------
+        flip : bool
+            Return the solution with ``θ <= 0``.
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion.Eul(0.1, -0.2, 0.3).eul()  # (-π + 0.1, 0.2, -π + 0.3)
+        array([-3.04159265,  0.2       , -2.84159265])
+        """
+        return tr2eul(self._rotation(), flip, unit)
+
+    def rpy(self, order: str = "xyz", unit: str = "rad") -> FloatArray:
+        """Roll, pitch, yaw of the rotation (:func:`~posekit.tr2rpy`).
+
+        Parameters
+        ----------
+        order : {"xyz", "zyx"}
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.RPY(0.1, 0.2, 0.3, order="zyx").rpy(order="zyx")
+        array([0.1, 0.2, 0.3])
+        """
+        return tr2rpy(self._rotation(), order, unit)
+
+    def euler(self, seq: str, unit: str = "rad") -> FloatArray:
+        """Angles of the rotation in any Euler/Cardan sequence (:func:`~posekit.tr2euler`).
+
+        Parameters
+        ----------
+        seq : str
+            Three axis letters, e.g. ``"ZYX"``, ``"xyz"``.
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+
+        Examples
+        --------
+        >>> from posekit import SE3
+        >>> SE3.Euler("zxy", 0.1, 0.2, 0.3).euler("zxy")
+        array([0.1, 0.2, 0.3])
+        """
+        return tr2euler(self._rotation(), seq, unit)
+
+    def angvec(self, unit: str = "rad") -> tuple[Any, FloatArray]:
+        """Angle ``θ ∈ [0, π]`` and unit axis of the rotation (:func:`~posekit.tr2angvec`).
+
+        Parameters
+        ----------
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        theta : float or ndarray, shape (...)
+        v : ndarray, shape (..., 3)
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> theta, v = SO3.Ry(0.5).angvec()
+        >>> float(theta), v
+        (0.5, array([0., 1., 0.]))
+        """
+        return tr2angvec(self._rotation(), unit)

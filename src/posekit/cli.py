@@ -1,0 +1,605 @@
+"""The ``posekit`` command: paste a pose, see it in every representation.
+
+A pose is written as a chain of terms composed left to right, ``T = T1 T2 ...``; each term
+is a word followed by a fixed number of numbers::
+
+    posekit show transl 1 2 3 rpy 10 20 30 --deg
+    posekit show eul 0.1 0.2 0.3 --json
+    posekit show matrix - < pose.txt
+
+The output gives the matrix, the translation, ZYZ Euler angles (both solutions), RPY in both
+orders, angle and axis, the rotation vector and the unit quaternion in both layouts, with a
+note where the pose is at or near a singularity of a representation.
+
+Exit status: 0 on success, 2 for bad input (with a one-line message on standard error that
+names the problem and the term's usage), 1 when a file cannot be written or a plotting
+requirement (matplotlib, ffmpeg) is missing. Nothing read is evaluated as code: numbers are
+read with ``float`` and must be finite.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, NoReturn
+
+import numpy as np
+
+from ._checks import FloatArray, unit_factor
+from .core.angvec import angvec2tr, tr2angvec
+from .core.euler import eul2tr, lock_tol, tr2eul
+from .core.lie import trlog
+from .core.quaternions import q2tr, q2xyzw, qnorm, r2q
+from .core.rotations import isrot, orthonormality_error, trnorm
+from .core.rpy import rpy2tr, tr2rpy
+from .core.transforms import t2r, transl, trotx, troty, trotz
+from .core.twovec import oa2tr
+from .plot import tranimate, trplot
+
+__all__ = ["NEAR", "main"]
+
+#: A representation is reported "near" a singularity within this many radians of it.
+NEAR = 1e-6
+
+_AT = lock_tol(np.float64)
+_SEPARATORS = re.compile(r"[\[\](),;]")
+_EXAMPLE = "posekit show rotx 30 --deg"
+
+
+class CliError(Exception):
+    """Bad input: reported as ``posekit: error: <message>`` with exit status 2."""
+
+
+class _EnvironmentProblem(Exception):
+    """A file that cannot be written or a missing plotting requirement: exit status 1."""
+
+
+@dataclass(frozen=True)
+class _Options:
+    deg: bool
+    order: str
+    fix: bool
+
+    @property
+    def unit(self) -> str:
+        return "deg" if self.deg else "rad"
+
+
+@dataclass(frozen=True)
+class _Term:
+    """A word of the pose chain, the numbers it takes and how it makes a transform."""
+
+    usage: str
+    help: str
+    build: Callable[[list[float], _Options, list[str]], FloatArray]
+    counts: tuple[int, ...] = ()  # a run of numbers of one of these lengths (matrix)
+
+    @property
+    def name(self) -> str:
+        return self.usage.split()[0]
+
+    @property
+    def count(self) -> int:
+        return len(self.usage.split()) - 1
+
+
+def _quat(v: list[float], o: _Options, notes: list[str]) -> FloatArray:
+    n = float(qnorm(v))
+    if n != 0.0 and abs(n - 1.0) > 1e-10:
+        notes.append(f"quat: normalised (its norm was {_num(n) if n < math.inf else '> 1e308'})")
+    return q2tr(v)
+
+
+def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
+    rows = len(values) // 4 if len(values) > 9 else 3
+    m = np.array(values).reshape(rows, -1)
+    T = np.eye(4)
+    T[:rows, : m.shape[1]] = m
+    R = T[:3, :3]
+    problems = []
+    if not isrot(R):
+        err, det = float(orthonormality_error(R)), float(np.linalg.det(R))
+        problems.append(f"not a rotation: max |R^T R - I| = {err:.3g}, det = {det:.6g}")
+    if np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max() > 1e-10:
+        problems.append(f"bottom row is ({', '.join(_num(x) for x in T[3])}), not (0, 0, 0, 1)")
+    if not problems:
+        return T
+    if not o.fix:
+        raise CliError(f"matrix: {'; '.join(problems)} (use --fix for the nearest rotation)")
+    notes.append(f"matrix: {'; '.join(problems)}; replaced by the nearest rotation (--fix)")
+    return trnorm(T)
+
+
+_TERMS = {
+    t.name: t
+    for t in (
+        _Term("transl x y z", "translation", lambda v, o, n: transl(*v)),
+        _Term("rotx a", "rotation about x", lambda v, o, n: trotx(v[0], o.unit)),
+        _Term("roty a", "rotation about y", lambda v, o, n: troty(v[0], o.unit)),
+        _Term("rotz a", "rotation about z", lambda v, o, n: trotz(v[0], o.unit)),
+        _Term("eul phi theta psi", "ZYZ Euler angles", lambda v, o, n: eul2tr(v, unit=o.unit)),
+        _Term(
+            "rpy roll pitch yaw",
+            "roll, pitch, yaw in the axis order of --order",
+            lambda v, o, n: rpy2tr(v, order=o.order, unit=o.unit),
+        ),
+        _Term(
+            "angvec theta x y z",
+            "rotation by theta about the axis (x, y, z)",
+            lambda v, o, n: angvec2tr(v[0], v[1:], o.unit),
+        ),
+        _Term("quat s x y z", "unit quaternion, scalar first", _quat),
+        _Term(
+            "oa ox oy oz ax ay az",
+            "orientation and approach vectors",
+            lambda v, o, n: oa2tr(v[:3], v[3:]),
+        ),
+        _Term(
+            "matrix m11 m12 ... row by row, or matrix -",
+            "9, 12 or 16 numbers (R, [R t] or T), or from standard input",
+            _matrix,
+            (9, 12, 16),
+        ),
+    )
+}
+_TERM_NAMES = ", ".join(_TERMS)
+_Chain = list[tuple[_Term, list[float]]]
+
+
+# -- reading the chain -------------------------------------------------------------------
+
+
+def _shown(token: str) -> str:
+    return repr(token if len(token) <= 40 else token[:37] + "...")
+
+
+def _number(token: str) -> float | None:
+    try:
+        return float(token.replace("\u2212", "-"))
+    except ValueError:
+        return None
+
+
+def _needs(term: _Term, got: int) -> NoReturn:
+    counts = term.counts or (term.count,)
+    n = ", ".join(map(str, counts[:-1])) + " or " if len(counts) > 1 else ""
+    what = "number" if counts == (1,) else "numbers"
+    raise CliError(f"{term.name} needs {n}{counts[-1]} {what} ({term.usage}), got {got}")
+
+
+def _numbers(term: _Term, tokens: list[str], where: str) -> list[float]:
+    """The numbers of ``tokens``, all finite."""
+    values = []
+    for token in tokens:
+        v = _number(token)
+        if v is None or not math.isfinite(v):
+            what = "a number" if v is None else "a finite number"
+            raise CliError(f"{where}: expected {what}, got {_shown(token)} ({term.usage})")
+        values.append(v)
+    return values
+
+
+def _run(tokens: list[str], i: int) -> list[str]:
+    """The run of numbers starting at ``tokens[i]``."""
+    j = i
+    while j < len(tokens) and _number(tokens[j]) is not None:
+        j += 1
+    return tokens[i:j]
+
+
+def _stdin_tokens() -> list[str]:
+    if sys.stdin is None:
+        raise CliError("matrix -: there is no standard input to read")
+    try:
+        text = sys.stdin.read()
+    except (OSError, ValueError) as exc:
+        raise CliError(f"matrix -: cannot read standard input ({exc})") from None
+    tokens = _SEPARATORS.sub(" ", text).split()
+    if not tokens:
+        raise CliError(f"matrix -: standard input is empty ({_TERMS['matrix'].usage})")
+    return tokens
+
+
+def _take(term: _Term, tokens: list[str], i: int) -> tuple[list[float], int]:
+    """The numbers of the term at ``tokens[i - 1]``, and the index after them."""
+    if term.counts:
+        stdin = i < len(tokens) and tokens[i] == "-"
+        words = _stdin_tokens() if stdin else _run(tokens, i)
+        values = _numbers(term, words, "matrix -" if stdin else "matrix")
+        if len(values) not in term.counts:
+            _needs(term, len(values))
+        return values, i + (1 if stdin else len(words))
+    words = tokens[i : i + term.count]
+    for k, word in enumerate(words):
+        if word.lower() in _TERMS:
+            words = words[:k]
+            break
+    if len(words) < term.count:
+        _needs(term, len(words))
+    return _numbers(term, words, term.name), i + term.count
+
+
+def _parse(tokens: list[str]) -> _Chain:
+    """The chain as ``(term, numbers)`` pairs; ``matrix -`` reads standard input."""
+    if not tokens:
+        raise CliError(f"no term given (posekit show TERM..., e.g. {_EXAMPLE})")
+    chain: _Chain = []
+    i = 0
+    while i < len(tokens):
+        term = _TERMS.get(tokens[i].lower())
+        if term is None:
+            if _number(tokens[i]) is None:
+                raise CliError(f"unknown term {_shown(tokens[i])}; terms: {_TERM_NAMES}")
+            if not chain:
+                raise CliError(f"expected a term before {_shown(tokens[i])}; terms: {_TERM_NAMES}")
+            previous, values = chain[-1]
+            _needs(previous, len(values) + len(_run(tokens, i)))
+        values, i = _take(term, tokens, i + 1)
+        chain.append((term, values))
+    return chain
+
+
+# -- evaluating the chain ------------------------------------------------------------------
+
+
+def _evaluate(chain: _Chain, o: _Options, notes: list[str]) -> FloatArray:
+    """The product of the chain's transforms, left to right."""
+    T = np.eye(4)
+    for term, values in chain:
+        try:
+            with np.errstate(all="ignore"):
+                T = T @ term.build(values, o, notes)
+        except (ValueError, TypeError) as exc:
+            raise CliError(f"{term.name}: {exc} ({term.usage})") from None
+        if not np.isfinite(T).all():
+            raise CliError(f"{term.name}: the numbers are too large, the pose overflows")
+    return T
+
+
+def _echo(chain: _Chain, o: _Options) -> str:
+    parts = []
+    for term, values in chain:
+        if term.counts:
+            parts.append(f"matrix({len(values)} numbers)")
+        else:
+            extra = f"; {o.order}" if term.name == "rpy" else ""
+            parts.append(f"{term.name}({', '.join(_num(v, 12) for v in values)}{extra})")
+    return " * ".join(parts)
+
+
+# -- reporting -------------------------------------------------------------------------------
+
+
+def _num(x: float, digits: int = 6) -> str:
+    """``x`` to ``digits`` significant digits; at 6, rounding noise below 1e-14 prints as 0."""
+    v = float(x) + 0.0
+    return "0" if digits == 6 and abs(v) < 1e-14 else f"{v:.{digits}g}"
+
+
+def _distance(d: float, o: _Options) -> str:
+    return f"{_num(d / unit_factor(o.unit))} {o.unit}"
+
+
+def _lock_note(label: str, d: float, at: str, what: str, o: _Options) -> list[str]:
+    """The note for ``label`` at distance ``d`` (rad) from gimbal lock at ``at``."""
+    outer = "phi and psi" if label == "eul" else "roll and yaw"
+    if d <= _AT:
+        return [f"{label}: at gimbal lock ({at}): {what}; {outer.split()[0]} = 0"]
+    if d <= NEAR:
+        return [
+            f"{label}: near gimbal lock, {_distance(d, o)} from {at}: {outer} are ill-conditioned"
+        ]
+    return []
+
+
+def _notes(T: FloatArray, o: _Options) -> list[str]:
+    """Where the pose is at or near a singularity of a representation."""
+    theta = abs(float(tr2eul(T)[1]))
+    at = "theta = 0" if theta <= math.pi / 2 else "theta = 180 deg"
+    what = "only phi + psi" if theta <= math.pi / 2 else "only phi - psi"
+    notes = _lock_note("eul", min(theta, math.pi - theta), at, f"{what} is determined", o)
+    for order in ("xyz", "zyx"):
+        pitch = float(tr2rpy(T, order=order)[1])
+        at = f"pitch = {'+' if pitch > 0 else '-'}90 deg"
+        what = "only a combination of roll and yaw is determined"
+        notes += _lock_note(f"rpy {order}", math.pi / 2 - abs(pitch), at, what, o)
+    angle = float(tr2angvec(T)[0])
+    if angle == 0.0:
+        notes.append("angvec: the identity: the axis is undetermined (given as 0 0 0)")
+    elif angle <= NEAR:
+        notes.append(
+            f"angvec: near the identity (angle {_distance(angle, o)}): the axis is ill-conditioned"
+        )
+    if math.pi - angle <= _AT:
+        notes.append(
+            "angvec: at 180 deg: the axis sign is arbitrary (n and -n give the same rotation), "
+            "and so is the quaternion's (s = 0)"
+        )
+    elif math.pi - angle <= NEAR:
+        notes.append(
+            f"angvec: near 180 deg ({_distance(math.pi - angle, o)} from it): nearby poses "
+            "have the opposite axis"
+        )
+    return notes
+
+
+def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict[str, Any]:
+    """Every representation of T, as JSON-ready values."""
+    unit = o.unit
+    angle, axis = tr2angvec(T, unit=unit)
+    q = r2q(T)
+
+    def floats(a: Any) -> Any:
+        return (np.asarray(a, dtype=float) + 0.0).tolist()
+
+    return {
+        "pose": _echo(chain, o),
+        "units": {"angle": unit},
+        "matrix": floats(T),
+        "translation": floats(T[:3, 3]),
+        "eul": floats(tr2eul(T, unit=unit)),
+        "eul_flip": floats(tr2eul(T, flip=True, unit=unit)),
+        "rpy_xyz": floats(tr2rpy(T, order="xyz", unit=unit)),
+        "rpy_zyx": floats(tr2rpy(T, order="zyx", unit=unit)),
+        "angvec": {"angle": floats(angle), "axis": floats(axis)},
+        "rotvec": floats(trlog(t2r(T), twist=True) / unit_factor(unit)),
+        "quat_sxyz": floats(q),
+        "quat_xyzw": floats(q2xyzw(q)),
+        "notes": notes + _notes(T, o),
+    }
+
+
+_ROWS = (
+    ("translation", "translation", "x y z"),
+    ("eul", "eul", "phi theta psi: Rz(phi) Ry(theta) Rz(psi)"),
+    ("eul_flip", "eul (flip)", "the other solution, theta <= 0"),
+    ("rpy_xyz", "rpy xyz", "roll pitch yaw: Rx(roll) Ry(pitch) Rz(yaw)"),
+    ("rpy_zyx", "rpy zyx", "roll pitch yaw: Rz(yaw) Ry(pitch) Rx(roll)"),
+    ("rotvec", "rotvec", "theta * axis"),
+    ("quat_sxyz", "quat sxyz", "s x y z"),
+    ("quat_xyzw", "quat xyzw", "x y z s"),
+)
+
+
+def _cells(values: Sequence[float]) -> str:
+    return "".join(f"{_num(v):>12}" for v in values)
+
+
+def _text(r: dict[str, Any]) -> str:
+    unit = r["units"]["angle"]
+    lines = [
+        f"{'pose':<12}{r['pose']}",
+        f"{'angles':<12}{'degrees' if unit == 'deg' else 'radians'}",
+    ]
+    for k, row in enumerate(r["matrix"]):
+        lines.append(f"{'matrix' if k == 0 else '':<12}{_cells(row)}")
+    for key, label, legend in _ROWS:
+        lines.append(f"{label:<12}{_cells(r[key])}    ({legend})")
+        if key == "rpy_zyx":
+            av = r["angvec"]
+            cells = _cells([av["angle"], *av["axis"]])
+            lines.append(f"{'angvec':<12}{cells}    (theta, unit axis x y z)")
+    lines += [f"{'note' if k == 0 else '':<12}{n}" for k, n in enumerate(r["notes"])]
+    return "\n".join(lines)
+
+
+def _json(r: dict[str, Any]) -> str:
+    """JSON with one key per line and each value on its line."""
+    import json
+
+    return "{\n" + ",\n".join(f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in r.items()) + "\n}"
+
+
+# -- pictures --------------------------------------------------------------------------------
+
+
+def _axes() -> Any:
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise _EnvironmentProblem(
+            "--plot and --animate need matplotlib: pip install 'posekit[plot]'"
+        ) from None
+    ax = Figure(figsize=(5, 5)).add_subplot(projection="3d")
+    for axis in "xyz":
+        getattr(ax, f"set_{axis}label")(axis)
+    trplot(np.eye(4), style="line", color="0.6", ax=ax)
+    return ax
+
+
+def _pictures(T: FloatArray, plot: str | None, animate: str | None) -> None:
+    """Draw T to ``plot`` and animate it to ``animate``; failures become one-line messages."""
+    for option, path in (("--plot", plot), ("--animate", animate)):
+        if path is None:
+            continue
+        try:
+            ax = _axes()
+            if option == "--plot":
+                trplot(T, frame="T", style="rgb", ax=ax)
+                ax.figure.savefig(path)
+            else:
+                tranimate(T, nframes=30, fps=15, movie=path, ax=ax, frame="T", style="rgb", dpi=80)
+        except OSError as exc:
+            raise _EnvironmentProblem(f"{option}: cannot write {path!r} ({exc})") from None
+        except RuntimeError as exc:
+            raise _EnvironmentProblem(f"{option}: {exc}") from None
+        except (ValueError, TypeError) as exc:
+            raise CliError(f"{option}: {exc}") from None
+
+
+# -- the command -----------------------------------------------------------------------------
+
+
+_TOP_HELP = f"""usage: posekit [-h] [--version] show [options] TERM [TERM ...]
+
+See a pose in every representation.
+
+commands:
+  show        print a pose given as a chain of terms (posekit show --help)
+
+options:
+  -h, --help  show this help message and exit
+  --version   show the version and exit
+
+example:
+  {_EXAMPLE}
+"""
+
+_VALUED = ("--order", "--plot", "--animate")
+_FLAGS = (
+    ("--deg", "angles in degrees, in and out"),
+    ("--json", "print JSON"),
+    ("--fix", "replace a matrix that is not a rotation by the nearest one"),
+)
+_ORDER_HELP = "axis order of rpy terms: xyz = Rx Ry Rz (default), zyx = Rz Ry Rx"
+_ANIMATE_HELP = "animate from the identity to the pose (.gif or .mp4)"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse for the options of ``show``, with one-line errors and no exit."""
+
+    def error(self, message: str) -> NoReturn:
+        raise CliError(f"{message} (see posekit show --help)")
+
+
+def _terms_help() -> str:
+    rows = [
+        f"  {t.usage if not t.counts else 'matrix m11 ... | matrix -':<28}{t.help}"
+        for t in _TERMS.values()
+    ]
+    return (
+        "terms (composed left to right, T = T1 T2 ...):\n"
+        + "\n".join(rows)
+        + "\n\nexamples:\n  posekit show transl 1 2 3 rpy 10 20 30 --deg\n"
+        + "  posekit show eul 0.1 0.2 0.3 --json\n  posekit show matrix - --fix < pose.txt\n\n"
+        + "exit status: 0 ok, 2 bad input, 1 a file or a plotting requirement is missing"
+    )
+
+
+def _show_parser() -> _Parser:
+    p = _Parser(
+        prog="posekit show",
+        usage="posekit show [options] TERM [TERM ...]",
+        description="Print a pose in every representation, with notes on singularities.",
+        epilog=_terms_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        allow_abbrev=False,
+    )
+    p.add_argument("terms", nargs="*", metavar="TERM", help="the pose, a chain of terms")
+    for flag, text in _FLAGS:
+        p.add_argument(flag, action="store_true", help=text)
+    p.add_argument("--order", choices=("xyz", "zyx"), default="xyz", help=_ORDER_HELP)
+    p.add_argument("--plot", metavar="FILE.png", help="draw the frame to an image file")
+    p.add_argument("--animate", metavar="FILE.gif", help=_ANIMATE_HELP)
+    return p
+
+
+def _split(argv: list[str]) -> tuple[list[str], list[str]]:
+    """Options (for argparse) and term tokens; negative numbers stay terms."""
+    options: list[str] = []
+    terms: list[str] = []
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            terms += _SEPARATORS.sub(" ", " ".join(argv[i + 1 :])).split()
+            break
+        if token in _VALUED and i + 1 < len(argv):
+            options.append(f"{token}={argv[i + 1]}")
+            i += 1
+        elif token.startswith("--") or token == "-h":
+            options.append(token)
+        else:
+            terms += _SEPARATORS.sub(" ", token).split()
+        i += 1
+    return options, terms
+
+
+def _show(argv: list[str]) -> int:
+    options, tokens = _split(argv)
+    args = _show_parser().parse_args(options)
+    o = _Options(deg=args.deg, order=args.order, fix=args.fix)
+    chain = _parse(tokens)
+    notes: list[str] = []
+    T = _evaluate(chain, o, notes)
+    report = _report(T, chain, o, notes)
+    if args.json:
+        print(_json(report))
+    else:
+        print(_text(report))
+    _pictures(T, args.plot, args.animate)
+    return 0
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("posekit")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``posekit`` command with ``argv`` (default ``sys.argv[1:]``).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after the program name.
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, 2 for bad input, 1 when a file cannot be written or
+        a plotting requirement is missing. Messages go to standard error, one line each.
+
+    Examples
+    --------
+    >>> main(["show", "rotx", "90", "--deg"])  # doctest: +NORMALIZE_WHITESPACE
+    pose        rotx(90)
+    angles      degrees
+    matrix                 1           0           0           0
+                           0           0          -1           0
+                           0           1           0           0
+                           0           0           0           1
+    translation            0           0           0    (x y z)
+    eul                  -90          90          90    (phi theta psi: Rz(phi) Ry(theta) Rz(psi))
+    eul (flip)            90         -90         -90    (the other solution, theta <= 0)
+    rpy xyz               90           0           0    (roll pitch yaw: Rx(roll) Ry(pitch) Rz(yaw))
+    rpy zyx               90           0           0    (roll pitch yaw: Rz(yaw) Ry(pitch) Rx(roll))
+    angvec                90           1           0           0    (theta, unit axis x y z)
+    rotvec                90           0           0    (theta * axis)
+    quat sxyz       0.707107    0.707107           0           0    (s x y z)
+    quat xyzw       0.707107           0           0    0.707107    (x y z s)
+    0
+    """
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if not args:
+            raise CliError(f"no command given (posekit show TERM..., e.g. {_EXAMPLE})")
+        if args[0] in ("-h", "--help"):
+            print(_TOP_HELP, end="")
+            return 0
+        if args[0] == "--version":
+            print(f"posekit {_version()}")
+            return 0
+        if args[0] != "show":
+            raise CliError(
+                f"unknown command {_shown(args[0])}; the command is show (posekit show TERM...)"
+            )
+        return _show(args[1:])
+    except SystemExit as exc:  # argparse after --help
+        return exc.code if isinstance(exc.code, int) else 0
+    except BrokenPipeError:  # e.g. posekit show ... | head -1
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except (CliError, _EnvironmentProblem) as exc:
+        text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(exc))
+        print(f"posekit: error: {text}", file=sys.stderr)
+        return 2 if isinstance(exc, CliError) else 1
