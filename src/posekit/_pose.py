@@ -26,7 +26,7 @@ from ._checks import FloatArray, _shape_str, describe
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.random import batch_shape
-from .core.rotations import default_atol, orthonormality_error, rotx, roty, rotz
+from .core.rotations import default_atol, rotation_error, rotx, roty, rotz
 from .core.rpy import rpy2r, rpy2tr, tr2rpy
 from .core.transforms import trotx, troty, trotz
 from .core.twovec import oa2r, oa2tr
@@ -82,8 +82,7 @@ def check_rotations(
 ) -> None:
     """Raise ``ValueError``, saying by how much, unless every R is a rotation (``isrot``)."""
     tol = default_atol(R, atol)
-    err = orthonormality_error(R)
-    det = np.linalg.det(R)
+    err, det = (np.asarray(x) for x in rotation_error(R))
     bad = ~((err <= tol) & (det > 0.0))
     if np.any(bad):
         i, where = first_bad(bad)

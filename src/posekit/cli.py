@@ -35,7 +35,7 @@ from .core.angvec import angvec2tr, tr2angvec
 from .core.euler import eul2tr, lock_tol, tr2eul
 from .core.lie import trlog
 from .core.quaternions import q2tr, q2xyzw, qnorm, r2q
-from .core.rotations import isrot, orthonormality_error, trnorm
+from .core.rotations import isrot, rotation_error, trnorm
 from .core.rpy import rpy2tr, tr2rpy
 from .core.transforms import t2r, transl, trotx, troty, trotz
 from .core.twovec import oa2tr
@@ -103,7 +103,7 @@ def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
     R = T[:3, :3]
     problems = []
     if not isrot(R):
-        err, det = float(orthonormality_error(R)), float(np.linalg.det(R))
+        err, det = (float(x) for x in rotation_error(R))
         problems.append(f"not a rotation: max |R^T R - I| = {err:.3g}, det = {det:.6g}")
     if np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max() > 1e-10:
         problems.append(f"bottom row is ({', '.join(_num(x) for x in T[3])}), not (0, 0, 0, 1)")

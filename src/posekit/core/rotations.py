@@ -25,7 +25,7 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import assemble, stack_last
+from ._ops import assemble, entries, stack_last
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -263,11 +263,40 @@ def default_atol(a: FloatArray, atol: float | None) -> float:
     return atol
 
 
-def orthonormality_error(R: FloatArray) -> FloatArray:
-    """``max |RᵀR - I|`` over each matrix of a stack, shape ``(...)``."""
-    g = np.matmul(np.swapaxes(R, -1, -2), R)
-    g -= np.eye(3, dtype=R.dtype)
-    return np.abs(g).max(axis=(-2, -1))
+def _gram_det(r: Any, xp_max: Any, xp_abs: Any) -> tuple[Any, Any]:
+    """``max |RᵀR - I|`` and ``det R`` from the nine entries of R, in closed form."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    g = (
+        r11 * r11 + r21 * r21 + r31 * r31 - 1.0,
+        r12 * r12 + r22 * r22 + r32 * r32 - 1.0,
+        r13 * r13 + r23 * r23 + r33 * r33 - 1.0,
+        r11 * r12 + r21 * r22 + r31 * r32,
+        r11 * r13 + r21 * r23 + r31 * r33,
+        r12 * r13 + r22 * r23 + r32 * r33,
+    )
+    err = xp_abs(g[0])
+    for x in g[1:]:
+        err = xp_max(err, xp_abs(x))
+    det = (
+        r11 * (r22 * r33 - r23 * r32)
+        - r12 * (r21 * r33 - r23 * r31)
+        + r13 * (r21 * r32 - r22 * r31)
+    )
+    return err, det
+
+
+def rotation_error(R: object, name: str = "R") -> tuple[Any, Any]:
+    """``(max |RᵀR - I|, det R)`` of each matrix, shapes ``(...)`` (floats for one matrix).
+
+    NaN where a matrix has NaN entries; no finiteness check.
+    """
+    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        r = R.ravel().tolist()
+        if math.isfinite(sum(r)):
+            return _gram_det(r, max, abs)
+    a = as_shaped(R, name, (3, 3), finite=False)
+    with np.errstate(invalid="ignore", over="ignore"):
+        return _gram_det(entries(a), np.maximum, np.abs)
 
 
 def isrot(R: object, atol: float | None = None) -> Any:
@@ -290,10 +319,14 @@ def isrot(R: object, atol: float | None = None) -> Any:
     >>> bool(pk.isrot(pk.rotx(0.3))), bool(pk.isrot(2 * pk.rotx(0.3)))
     (True, False)
     """
+    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        err, det = rotation_error(R)
+        return bool(err <= default_atol(R, atol) and det > 0.0)
     a = as_shaped(R, "R", (3, 3), finite=False)
     tol = default_atol(a, atol)
+    err, det = rotation_error(a)
     with np.errstate(invalid="ignore"):
-        ok = (orthonormality_error(a) <= tol) & (np.linalg.det(a) > 0)
+        ok = np.asarray((err <= tol) & (det > 0))
     return ok if ok.ndim else bool(ok)
 
 
