@@ -11,8 +11,8 @@ References, all independent of posekit's formulas:
 - central differences of the definitions ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)`` and
   ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
 
-Sample sets: random, near the identity (1e-12 ... 1e-3 and both sides of the Taylor switch
-at θ = 0.01), near π (π - 1e-3 ... π - 1e-12) and exactly π (half turns about arbitrary
+Sample sets: random, near the identity (1e-12 ... 1e-3, 0.01 and both sides of the Taylor
+switch at θ = 0.1), near π (π - 1e-3 ... π - 1e-12) and exactly π (half turns about arbitrary
 axes).
 """
 
@@ -34,8 +34,8 @@ from strategies import any_rotations, half_turn, rodrigues, transforms, unit_vec
 PI = math.pi
 EPS = float(np.finfo(np.float64).eps)
 
-#: Angles near the identity, including both sides of the Taylor switch at θ = 0.01.
-SMALL = (1e-12, 1e-9, 1e-6, 1e-3, 0.01 - 1e-9, 0.01, 0.01 + 1e-9)
+#: Angles near the identity, including both sides of the Taylor switch at θ = 0.1.
+SMALL = (1e-12, 1e-9, 1e-6, 1e-3, 0.01, 0.1 - 1e-9, 0.1, 0.1 + 1e-9)
 #: Angles near π (the acos-of-trace formula loses 1e-3 rad at π - 1e-7).
 NEAR_PI = (PI - 1e-3, PI - 1e-6, PI - 1e-7, PI - 1e-9, PI - 1e-12)
 MIDDLE = (0.3, 1.0, 2.0, 3.0)
@@ -56,11 +56,9 @@ RTOL_LOGEXP_XI = 1e-15
 ATOL_EXP_SERIES = 1.2e-15
 #: SO(3) Jacobians and their inverses against the exact series: measured 2.5e-16.
 ATOL_JAC3_SERIES = 5e-16
-#: SE(3) Jacobians against the exact series, per unit of (1 + |v|): measured 2.1e-16 ...
+#: SE(3) Jacobians against the exact series, per unit of (1 + |v|), at every angle
+#: (the series of Q's coefficients serve up to θ = 0.1): measured 2.1e-16.
 ATOL_JAC6_SERIES = 5e-16
-#: ... except just above the Taylor switch (0.01 <= |ω| < 0.05), where the closed form of
-#: the coefficient (3C - B) / (2θ²) of Barfoot's Q cancels: measured 4.4e-15 there.
-ATOL_JAC6_SWITCH = 6e-15
 #: Central differences with step 1e-6: truncation ~h² and rounding ~eps/h; measured 6.8e-10.
 ATOL_JAC_FD = 3e-9
 #: J @ J⁻¹ - I over batches of every angle class: measured 1.1e-15.
@@ -565,7 +563,7 @@ def test_jacobians_against_exact_series(rng, angle):
         assert max_err(pk.trjacr(w), Jr) <= ATOL_JAC3_SERIES
         assert max_err(Jl @ pk.trjacl(w, inv=True), np.eye(3)) <= 2 * ATOL_JAC3_SERIES
         assert max_err(Jr @ pk.trjacr(w, inv=True), np.eye(3)) <= 2 * ATOL_JAC3_SERIES
-    atol = ATOL_JAC6_SWITCH if 0.01 <= angle < 0.05 else ATOL_JAC6_SERIES
+    atol = ATOL_JAC6_SERIES
     for x in twists(rng, 2, angle, vmax=2.0):
         bound = atol * (1.0 + np.linalg.norm(x[:3]))
         Jl, Jr = series(ad(x), 1), series(-ad(x), 1)
@@ -610,8 +608,9 @@ def test_batch_equals_loop_trexp_trlog(rng):
     for k in range(len(w)):
         assert max_err(R[k], pk.trexp(w[k])) <= EPS / 2  # measured 0
         assert max_err(T[k], pk.trexp(xi[k])) <= EPS
-        assert max_err(Lw[k], pk.trlog(R[k], twist=True)) <= EPS
-        assert max_err(Lx[k], pk.trlog(T[k], twist=True)) <= 2 * EPS
+        # libm's atan2 and NumPy's differ by an ulp: relative to the size of the result
+        assert max_err(Lw[k], pk.trlog(R[k], twist=True)) <= 2 * EPS * max(1, abs(Lw[k]).max())
+        assert max_err(Lx[k], pk.trlog(T[k], twist=True)) <= 2 * EPS * max(1, abs(Lx[k]).max())
     # multi-dimensional batches are the flat batch reshaped
     np.testing.assert_array_equal(pk.trexp(w.reshape(3, -1, 3)), R.reshape(3, -1, 3, 3))
     np.testing.assert_array_equal(pk.trexp(xi.reshape(-1, 3, 6)), T.reshape(-1, 3, 4, 4))

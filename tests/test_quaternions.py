@@ -727,3 +727,12 @@ def test_float32_keeps_its_precision(rng: np.random.Generator) -> None:
         assert got.dtype == np.float32, name
     np.testing.assert_allclose(pk.q2r(q), pk.q2r(q.astype(np.float64)), rtol=0, atol=1e-6)
     np.testing.assert_allclose(pk.r2q(R), pk.r2q(R.astype(np.float64)), rtol=0, atol=1e-6)
+
+
+def test_qunit_is_idempotent_and_keeps_unit_quaternions() -> None:
+    q = pk.rand_q(7, (1000,))
+    np.testing.assert_array_equal(pk.qunit(q), q)
+    u = pk.qunit(3.0 * q)
+    np.testing.assert_array_equal(pk.qunit(u), u)
+    np.testing.assert_array_equal(pk.qunit(q[0]), q[0])
+    np.testing.assert_array_equal(pk.qslerp(q[:500], q[500:], 0.0), q[:500])

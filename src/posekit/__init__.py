@@ -44,11 +44,13 @@ from .printing import trprint
 from .quaternion import Quaternion, UnitQuaternion
 from .se3 import SE3
 from .so3 import SO3
+from .twist import Twist3
 
 __all__ = [
     "SE3",
     "SO3",
     "Quaternion",
+    "Twist3",
     "UnitQuaternion",
     "angdiff",
     "angdist",

@@ -371,6 +371,21 @@ def operand_error(left: object, op: str, right: object) -> TypeError:
     return TypeError(f"{a} {op} {b}: expected a {a} or points of shape (..., 3)")
 
 
+def interp_ends(pose: Batched, other: object, s: object) -> tuple[FloatArray, FloatArray, object]:
+    """Start, end and fraction of ``pose.interp(other, s)``, or of ``pose.interp(s)``.
+
+    One argument interpolates from the identity to ``pose``, as ``trinterp(T, s)`` does.
+    """
+    if s is None:
+        if isinstance(other, Batched):
+            raise TypeError(
+                f"s: missing; expected interp(other, s) or interp(s), got interp({describe(other)})"
+            )
+        return pose._unit, pose._data, other
+    a, b = pose._pair(other, "interp")
+    return a, b, s
+
+
 _R = TypeVar("_R", bound="Rotations")
 
 

@@ -30,11 +30,13 @@ from ._pose import (
     Rotations,
     check_rotations,
     first_bad,
+    interp_ends,
     operand_error,
     owned_copy,
     scipy_rotation,
 )
-from .core.average import angdist
+from .core.average import angdist, qmean
+from .core.interp import qslerp
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, qvmul, r2q, xyzw2q
 from .core.random import rand_q
 from .core.rotations import default_atol
@@ -516,6 +518,69 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         """
         a, b = self._pair(other, "angle")
         return angdist(q2r(a), q2r(b), unit)
+
+    def interp(self, other: object, s: object = None) -> UnitQuaternion:
+        """Spherical linear interpolation, the shorter way round (:func:`~posekit.qslerp`).
+
+        ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω``; ``interp(s)`` with one
+        argument goes from the identity to ``self``. ``s`` broadcasts against the batch
+        shape, as for :meth:`SO3.interp <posekit.SO3.interp>`. The ends are ``self`` and
+        ``other`` (or ``-other``) to within the 1 ulp of qslerp's normalisation.
+
+        Parameters
+        ----------
+        other : UnitQuaternion
+            The end; batch shapes broadcast.
+        s : float or array_like, shape (...)
+
+        Returns
+        -------
+        UnitQuaternion, batch shape broadcast(s, self, other)
+
+        Raises
+        ------
+        TypeError
+            For ``other`` of another class, or a quaternion alone without ``s``.
+        ValueError
+            For batch shapes that do not broadcast, or non-finite ``s``.
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion().interp(UnitQuaternion.Rz(1.0), 0.25).isclose(UnitQuaternion.Rz(0.25))
+        True
+        """
+        a, b, t = interp_ends(self, other, s)
+        return UnitQuaternion._wrap(qslerp(a, b, t))
+
+    def mean(self, weights: object = None, axis: int | None = None) -> UnitQuaternion:
+        """The chordal L2 mean over the batch, blind to signs, ``s >= 0`` (:func:`~posekit.qmean`).
+
+        Parameters
+        ----------
+        weights : array_like, optional
+            Non-negative, broadcastable to the batch shape.
+        axis : int, optional
+            The batch axis to average over; None averages over all of them.
+
+        Returns
+        -------
+        UnitQuaternion, batch shape () or the batch shape without ``axis``
+
+        Raises
+        ------
+        ValueError
+            For bad weights or axis, or a mean that is not unique (see :func:`~posekit.qmean`).
+        TypeError
+            For an axis that is not an int.
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion.Rx([0.1, 0.3, 0.5]).mean().isclose(UnitQuaternion.Rx(0.3))
+        True
+        """
+        return UnitQuaternion._wrap(qmean(self._data, weights, axis))
 
     # -- interop and plots ----------------------------------------------------------------
 

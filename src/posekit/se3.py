@@ -14,6 +14,10 @@ composition
 layouts
     ``to_tq()`` / ``from_tq(t, q)``: translation and scalar-first unit quaternion;
     ``to_3x4()`` / ``from_3x4(M)``: the top three rows ``[R | t]``.
+Lie group
+    ``SE3.Exp(ξ)``, ``T.log()``, ``T.interp(T2, s)``, ``T.mean()``, ``T.angle(T2)`` and
+    ``T.Ad()`` are shared with SO3 (:class:`~posekit.so3.MatrixPose`); twists ``ξ = (v, ω)``
+    are arrays here, and :class:`~posekit.Twist3` objects with ``Twist3(T)``.
 """
 
 from __future__ import annotations
@@ -114,6 +118,7 @@ class SE3(MatrixPose):
     __slots__ = ()
     _trail = (4, 4)
     _unit = np.eye(4)
+    _dof = 6
     _hom = True
 
     def __init__(

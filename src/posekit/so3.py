@@ -12,11 +12,16 @@ composition
 conversions
     ``R.eul()``, ``R.rpy()``, ``R.euler(seq)``, ``R.angvec()``, ``R.UnitQuaternion()``;
     ``SE3(R, t)`` adds a translation.
+Lie group
+    ``SO3.Exp(ω)`` and ``R.log()`` map to and from rotation vectors ``ω = θ n`` (SE3: twists
+    ``(v, ω)``); ``R.interp(R2, s)`` follows the geodesic, ``R.mean()`` averages the batch,
+    ``R.angle(R2)`` is the geodesic distance and ``R.Ad()`` the adjoint. Arrays in, arrays
+    out for tangent vectors: the class of SE(3) twists is :class:`~posekit.Twist3`.
 """
 
 from __future__ import annotations
 
-from typing import Any, TypeVar, overload
+from typing import Any, ClassVar, TypeVar, overload
 
 import numpy as np
 
@@ -26,10 +31,14 @@ from ._pose import (
     Batched,
     Rotations,
     check_rotations,
+    interp_ends,
     operand_error,
     owned_copy,
     scipy_rotation,
 )
+from .core.average import angdist, trmean
+from .core.interp import trinterp
+from .core.lie import tr2adjoint, trexp, trlog
 from .core.quaternions import q2r, q2xyzw, r2q
 from .core.random import rand_r
 from .core.rotations import trnorm
@@ -71,9 +80,14 @@ def matrix_data(
 
 
 class MatrixPose(Rotations):
-    """What SO3 and SE3 share: the rotation part, composition, points, text and plots."""
+    """What SO3 and SE3 share: the rotation part, composition, points, the Lie group
+    (exponential coordinates, interpolation, means), text and plots.
+
+    ``_dof`` is the dimension of the tangent space: rotation vectors (3) or twists (6).
+    """
 
     __slots__ = ()
+    _dof: ClassVar[int]
 
     # -- the rotation part ----------------------------------------------------------------
 
@@ -157,6 +171,207 @@ class MatrixPose(Rotations):
 
     def __rmatmul__(self, other: object) -> Any:
         raise operand_error(other, "@", self)
+
+    # -- the Lie group ------------------------------------------------------------------------
+
+    @classmethod
+    def _tangent_error(cls, x: object) -> Exception:
+        """The error for an ``x`` that is not a tangent vector of the group or its matrix."""
+        n = cls._trail[-1]
+        shapes = f"(..., {cls._dof}) or (..., {n}, {n})"
+        if isinstance(x, Batched):
+            return TypeError(
+                f"x: expected an array of shape {shapes}, got a {describe(x)} "
+                "(a Twist3 maps to SE3 with tw.exp())"
+            )
+        got = _shape_str(np.asarray(x).shape)
+        return ValueError(f"x: expected shape {shapes} for {cls.__name__}, got shape {got}")
+
+    @classmethod
+    def Exp(cls: type[_M], x: object) -> _M:
+        """The exponential map: from exponential coordinates (:func:`~posekit.trexp`).
+
+        SO3: ``exp([ω]x) = I + A [ω]x + B [ω]x²`` for rotation vectors ``ω = θ n``. SE3:
+        ``exp(skewa(ξ)) = [[exp([ω]x), V v], [0, 1]]`` for twists ``ξ = (v, ω)``,
+        translation part first.
+
+        Parameters
+        ----------
+        x : array_like
+            SO3: rotation vectors, shape (..., 3), or their skew matrices (..., 3, 3).
+            SE3: twists, shape (..., 6), or their se(3) matrices (..., 4, 4). As for
+            :func:`~posekit.trexp`, the trailing shape decides: an (N, 3, 3) array reads
+            as N skew matrices, so an (N, 3) grid of rotation vectors goes in as
+            ``w[..., None, :]`` and comes out with ``[..., 0]``.
+
+        Returns
+        -------
+        SO3 or SE3, batch shape (...)
+
+        Raises
+        ------
+        ValueError
+            For a shape of the other group, a matrix that is not skew-symmetric, an se(3)
+            matrix whose bottom row is not zero, or non-finite entries.
+        TypeError
+            For a pose or twist object (a Twist3 maps to SE3 with ``tw.exp()``).
+
+        Examples
+        --------
+        >>> from posekit import SE3, SO3
+        >>> SO3.Exp([0, 0, 0.3]).isclose(SO3.Rz(0.3))
+        True
+        >>> SE3.Exp([1, 2, 3, 0, 0, 0]) == SE3.Trans(1, 2, 3)
+        True
+        """
+        if isinstance(x, Batched):
+            raise cls._tangent_error(x)
+        out = trexp(x)
+        if out.shape[-1] != cls._trail[-1]:
+            raise cls._tangent_error(x)
+        return cls._wrap(out)
+
+    def log(self, twist: bool = False) -> FloatArray:
+        """The logarithm, the inverse of :meth:`Exp` (:func:`~posekit.trlog`).
+
+        As the core: the matrix form by default, ``[ω]x`` (SO3) or ``skewa(ξ)`` (SE3), and
+        the vectors ω or ``ξ = (v, ω)`` with ``twist=True``; ``|ω| = θ ∈ [0, π]``, exact to
+        rounding near 0 and π. ``Twist3(T)`` wraps the twists of an SE3.
+
+        Parameters
+        ----------
+        twist : bool
+            Return the vector form instead of the matrix.
+
+        Returns
+        -------
+        ndarray, shape (..., 3, 3) or (..., 4, 4); with ``twist``, (..., 3) or (..., 6)
+
+        Examples
+        --------
+        >>> from posekit import SE3, SO3
+        >>> SO3.Rx(0.3).log(twist=True)
+        array([0.3, 0. , 0. ])
+        >>> SE3.Trans(1, 2, 3).log(twist=True)
+        array([1., 2., 3., 0., 0., 0.])
+        """
+        return trlog(self._data, twist)
+
+    def interp(self: _M, other: object, s: object = None) -> _M:
+        """Interpolate along the geodesic: rotation by slerp, translation linearly.
+
+        ``T(s) = [[R0 (R0ᵀ R1)^s, (1 - s) t0 + s t1], [0, 1]]`` (:func:`~posekit.trinterp`),
+        exactly ``self`` at ``s = 0`` and ``other`` at ``s = 1``. ``interp(s)`` with one
+        argument goes from the identity to ``self``.
+
+        Parameters
+        ----------
+        other : SO3 or SE3, the class of ``self``
+            The end; batch shapes broadcast.
+        s : float or array_like, shape (...)
+            Fraction of the way; broadcasts against the batch shape (one pose and ``s`` of
+            shape (50,) give 50 poses; for every ``s`` against every pose pass
+            ``s[..., None]``). Values outside [0, 1] extrapolate.
+
+        Returns
+        -------
+        SO3 or SE3, batch shape broadcast(s, self, other)
+
+        Raises
+        ------
+        TypeError
+            For ``other`` of another class, or a pose alone without ``s``.
+        ValueError
+            For batch shapes that do not broadcast, or non-finite ``s``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from posekit import SE3
+        >>> T = SE3.Trans(2, 0, 0) * SE3.Rz(1.0)
+        >>> SE3().interp(T, 0.5).isclose(SE3.Trans(1, 0, 0) * SE3.Rz(0.5))
+        True
+        >>> T.interp(np.linspace(0, 1, 5)).shape
+        (5,)
+        """
+        a, b, t = interp_ends(self, other, s)
+        return type(self)._wrap(trinterp(a, b, t))
+
+    def mean(self: _M, weights: object = None, axis: int | None = None) -> _M:
+        """The mean over the batch: chordal L2 for the rotation, arithmetic for translation.
+
+        ``R̄ = argmin Σ wᵢ |R - Rᵢ|²_F``, ``t̄ = Σ wᵢ tᵢ / Σ wᵢ`` (:func:`~posekit.trmean`).
+
+        Parameters
+        ----------
+        weights : array_like, optional
+            Non-negative, broadcastable to the batch shape.
+        axis : int, optional
+            The batch axis to average over; None averages over all of them.
+
+        Returns
+        -------
+        SO3 or SE3, batch shape () or the batch shape without ``axis``
+
+        Raises
+        ------
+        ValueError
+            For bad weights or axis, or a mean that is not unique (rotations spread
+            symmetrically, e.g. two half turns apart).
+        TypeError
+            For an axis that is not an int.
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.Rz([0.1, 0.3, 0.5]).mean().isclose(SO3.Rz(0.3))
+        True
+        """
+        return type(self)._wrap(trmean(self._data, weights, axis))
+
+    def angle(self, other: object, unit: str = "rad") -> Any:
+        """The angle of the rotation between them, in ``[0, π]`` (:func:`~posekit.angdist`).
+
+        The angle of ``R1ᵀ R2``; an SE3 compares its rotation parts only.
+
+        Parameters
+        ----------
+        other : SO3 or SE3, the class of ``self``
+            Batch shapes broadcast.
+        unit : {"rad", "deg"}
+
+        Returns
+        -------
+        float or ndarray, shape (...)
+
+        Examples
+        --------
+        >>> from posekit import SE3
+        >>> round(float(SE3.Rx(0.1).angle(SE3.Trans(1, 2, 3) * SE3.Rx(0.4))), 15)
+        0.3
+        """
+        a, b = self._pair(other, "angle")
+        return angdist(a, b, unit)
+
+    def Ad(self) -> FloatArray:
+        """The adjoint, for twists ordered ``(v, ω)`` (:func:`~posekit.tr2adjoint`).
+
+        SE3: ``Ad(T) = [[R, [t]x R], [0, R]]``, so that ``T exp(ξ) T⁻¹ = exp(Ad(T) ξ)``;
+        SO3: R itself.
+
+        Returns
+        -------
+        ndarray, shape (..., 6, 6) (SE3) or (..., 3, 3) (SO3)
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from posekit import SE3
+        >>> T, xi = SE3.Rand(rng=0), np.array([0.1, 0.2, 0.3, 0.3, 0.2, 0.1])
+        >>> (T * SE3.Exp(xi) * T.inv()).isclose(SE3.Exp(T.Ad() @ xi))
+        True
+        """
+        return tr2adjoint(self._data)
 
     # -- text and plots -------------------------------------------------------------------
 
@@ -252,6 +467,7 @@ class SO3(MatrixPose):
     __slots__ = ()
     _trail = (3, 3)
     _unit = np.eye(3)
+    _dof = 3
 
     def __init__(
         self, R: object = None, /, *, check: bool = True, atol: float | None = None

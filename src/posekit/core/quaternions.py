@@ -45,6 +45,8 @@ __all__ = [
 ]
 
 _ZERO_Q = "q: expected a non-zero quaternion, got one of norm 0"
+#: |q|² within this of 1 is unit to rounding (the norm is within an ulp of 1).
+_UNIT_TOL = 4.0 * 2.220446049250313e-16
 
 
 def quat_in(q: object, name: str = "q") -> tuple[Any, tuple[int, ...] | None, Any]:
@@ -309,7 +311,7 @@ def qnorm(q: object) -> Any:
 
 
 def qunit(q: object) -> FloatArray:
-    """The unit quaternion ``q / |q|``.
+    """The unit quaternion ``q / |q|``; a quaternion already unit to rounding is returned as is.
 
     Parameters
     ----------
@@ -338,7 +340,13 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
     c, batch, dtype = quat_in(q, name)
     (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, name)
-    s = 1.0 / (math.sqrt(n2) if batch is None else np.sqrt(n2))
+    # a quaternion already unit to rounding is returned as it is: qunit is idempotent
+    s: Any
+    if batch is None:
+        s = 1.0 if abs(n2 - 1.0) <= _UNIT_TOL else 1.0 / math.sqrt(n2)
+    else:
+        tol = 4.0 * float(np.finfo(dtype).eps)
+        s = np.where(np.abs(n2 - 1.0) <= tol, 1.0, 1.0 / np.sqrt(n2))
     return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
 
 

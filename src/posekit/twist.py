@@ -1,0 +1,431 @@
+"""Twist3: twists of SE(3), the tangent vectors ``(v, ω)`` of rigid motions, as screws.
+
+Glossary
+--------
+twist
+    ``S = (v, ω)``, translation part first (the toolbox's ``Twist3``, Lynch & Park), one
+    array ``(..., 6)``; its se(3) matrix is ``skewa(S) = [[ [ω]x, v ], [0, 0]]`` and its
+    exponential the rigid motion ``exp(skewa(S))`` (:func:`~posekit.trexp`).
+screw
+    A unit revolute twist about the line through the point q along the unit direction ŵ,
+    with pitch h (translation per radian along the line), is ``(q × ŵ + h ŵ, ŵ)``; a unit
+    prismatic twist along v̂ is ``(v̂, 0)``. ``exp(θ S)`` turns by θ about the line and
+    slides by ``h θ`` along it (or slides by θ along v̂).
+screw parameters
+    ``θ = |ω|`` (``|v|`` where ω = 0), ``pitch = ω·v / |ω|²`` (infinite where ω = 0) and
+    the pole ``ω × v / |ω|²``, the point of the screw axis nearest the origin (the origin
+    where ω = 0).
+change of frame
+    ``T exp(S) T⁻¹ = exp(Ad(T) S)``: :meth:`Twist3.transform` moves the screw by T.
+not a group
+    Twists form a vector space, not a group under composition: ``*`` and ``@`` are not
+    defined. Compose their exponentials, ``tw1.exp() * tw2.exp()``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ._checks import (
+    FAST_SCALARS,
+    FloatArray,
+    _shape_str,
+    as_real,
+    as_shaped,
+    broadcast_shapes,
+    describe,
+    finite_scalar,
+    raise_where,
+)
+from ._pose import Batched, owned_copy
+from .core.lie import tr2adjoint, trexp, trjacl, trjacr, trlog
+from .core.rotations import default_atol, skewa, vexa
+from .se3 import SE3
+
+__all__ = ["Twist3"]
+
+
+def _norm(a: FloatArray) -> Any:
+    """``|a|`` along the last axis of a ``(..., 3)`` array, without overflow or underflow."""
+    return np.hypot(np.hypot(a[..., 0], a[..., 1]), a[..., 2])
+
+
+def _direction(a: object, name: str) -> FloatArray:
+    """Unit vectors along the non-zero vectors ``a``, shape ``(..., 3)``."""
+    d = as_shaped(a, name, (3,))
+    n = _norm(d)
+    raise_where(n == 0.0, f"{name}: expected a non-zero direction, got a zero vector")
+    return d / n[..., None]
+
+
+def _joined(v: FloatArray, w: FloatArray, names: tuple[str, str]) -> FloatArray:
+    """Twists ``(v, ω)`` from the broadcast parts, shape ``(batch, 6)``."""
+    batch = broadcast_shapes(v.shape[:-1], w.shape[:-1], names)
+    out = np.empty((*batch, 6), dtype=np.result_type(v, w))
+    out[..., :3] = v
+    out[..., 3:] = w
+    return out
+
+
+def _check_se3(X: FloatArray) -> None:
+    """Raise ``ValueError`` unless every X is ``[[skew(ω), v], [0, 0]]``."""
+    bottom = np.abs(X[..., 3, :]).max(axis=-1)
+    last = " (a rigid transform: Twist3(SE3(T)) takes its logarithm)"
+    raise_where(
+        bottom > 0.0,
+        "S: expected an se(3) matrix with bottom row (0, 0, 0, 0)"
+        + (last if np.any(X[..., 3, 3] == 1.0) else ""),
+    )
+    W = X[..., :3, :3]
+    tol = default_atol(X, None) * np.maximum(1.0, np.abs(W).max(axis=(-2, -1)))
+    raise_where(
+        np.abs(W + np.swapaxes(W, -1, -2)).max(axis=(-2, -1)) > tol,
+        "S: expected an se(3) matrix whose upper-left 3x3 block is skew-symmetric",
+    )
+
+
+def _twist_data(x: object) -> FloatArray:
+    """A private copy of twists from vectors ``(..., 6)`` or se(3) matrices ``(..., 4, 4)``."""
+    a = as_real(x, "S")
+    if a.ndim >= 1 and a.shape[-1] == 6:
+        return owned_copy(a, x)
+    if a.ndim >= 2 and a.shape[-2:] == (4, 4):
+        _check_se3(a)
+        return vexa(a)
+    raise ValueError(
+        "S: expected shape (..., 6) (twists) or (..., 4, 4) (se(3) matrices), got shape "
+        f"{_shape_str(a.shape)}"
+    )
+
+
+class Twist3(Batched):
+    """Twists of SE(3), ``S = (v, ω)``: an immutable batch of 6-vectors ``(..., 6)``.
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 6) or (..., 4, 4), or Twist3 or SE3, optional
+        Twists ``(v, ω)``, their se(3) matrices ``skewa(S)``, or rigid motions whose
+        logarithm to take (:func:`~posekit.trlog`); none gives the zero twist.
+    w : array_like, shape (..., 3), optional
+        With it, ``Twist3(v, w)`` joins the translation and rotation parts; their batch
+        shapes broadcast.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, non-finite entries, or a matrix that is not in se(3).
+    TypeError
+        For another pose class (an SO3 has no twist; use ``SE3(R)``).
+
+    Examples
+    --------
+    >>> from posekit import SE3, Twist3
+    >>> tw = Twist3.UnitRevolute([0, 0, 1], [1, 0, 0])
+    >>> print(tw)
+    (0, -1, 0; 0, 0, 1)
+    >>> tw.pole + 0.0, float(tw.pitch)
+    (array([1., 0., 0.]), 0.0)
+    >>> (tw.exp(1.5708) * [2, 0, 0]).round(4) + 0.0
+    array([1., 1., 0.])
+    >>> T = SE3.Trans(1, 2, 3) * SE3.Rx(0.3)
+    >>> Twist3(T).exp().isclose(T)
+    True
+    """
+
+    __slots__ = ()
+    _trail = (6,)
+    _unit = np.zeros(6)
+
+    def __init__(self, S: object = None, w: object = None, /) -> None:
+        data: FloatArray
+        if w is not None:
+            data = _joined(as_shaped(S, "v", (3,)), as_shaped(w, "w", (3,)), ("v", "w"))
+        elif S is None:
+            data = self._unit.copy()
+        elif isinstance(S, Twist3):
+            data = S.A
+        elif isinstance(S, SE3):
+            data = trlog(S.A, twist=True)
+        elif isinstance(S, Batched):
+            raise TypeError(
+                f"S: expected an array of shape (..., 6) or (..., 4, 4), a Twist3 or an SE3, "
+                f"got a {describe(S)}"
+            )
+        else:
+            data = _twist_data(S)
+        data.setflags(write=False)
+        self._data = data
+
+    # -- screws ---------------------------------------------------------------------------
+
+    @classmethod
+    def UnitRevolute(cls, a: object, q: object, pitch: object = 0.0) -> Twist3:
+        """The unit twist of a screw along ``a`` through the point ``q``: ``(q × â + h â, â)``.
+
+        Parameters
+        ----------
+        a : array_like, shape (..., 3)
+            Direction of the screw axis, any non-zero length.
+        q : array_like, shape (..., 3)
+            A point on the axis.
+        pitch : float or array_like, shape (...)
+            Translation along the axis per radian of rotation; 0 for a pure rotation.
+
+        Returns
+        -------
+        Twist3, the broadcast batch shape of a, q and pitch
+
+        Raises
+        ------
+        ValueError
+            For a zero direction, wrong shapes or batch shapes that do not broadcast.
+
+        Examples
+        --------
+        >>> from posekit import SE3, Twist3
+        >>> tw = Twist3.UnitRevolute([0, 0, 1], [0, 0, 0], pitch=0.5)
+        >>> tw.S
+        array([0. , 0. , 0.5, 0. , 0. , 1. ])
+        >>> tw.exp(2.0).isclose(SE3.Trans(0, 0, 1) * SE3.Rz(2.0))
+        True
+        """
+        w = _direction(a, "a")
+        p = as_shaped(q, "q", (3,))
+        h = as_real(pitch, "pitch")
+        batch = broadcast_shapes(w.shape[:-1], p.shape[:-1], ("a", "q"))
+        broadcast_shapes(h.shape, batch, ("pitch", "a and q"))
+        return cls._wrap(_joined(np.cross(p, w) + h[..., None] * w, w, ("q", "a")))
+
+    @classmethod
+    def UnitPrismatic(cls, a: object) -> Twist3:
+        """The unit twist of a translation along ``a``: ``(â, 0)``.
+
+        Parameters
+        ----------
+        a : array_like, shape (..., 3)
+            Direction of motion, any non-zero length.
+
+        Returns
+        -------
+        Twist3, batch shape (...)
+
+        Raises
+        ------
+        ValueError
+            For a zero direction or a wrong shape.
+
+        Examples
+        --------
+        >>> from posekit import SE3, Twist3
+        >>> Twist3.UnitPrismatic([0, 2, 0]).exp(3.0) == SE3.Trans(0, 3, 0)
+        True
+        """
+        v = _direction(a, "a")
+        return cls._wrap(_joined(v, np.zeros_like(v), ("a", "a")))
+
+    # -- parts and screw parameters -------------------------------------------------------
+
+    @property
+    def S(self) -> FloatArray:
+        """The twists ``(v, ω)``, shape ``(..., 6)`` (read-only)."""
+        return self._data
+
+    @property
+    def v(self) -> FloatArray:
+        """The translation parts, shape ``(..., 3)``."""
+        return self._data[..., :3]
+
+    @property
+    def w(self) -> FloatArray:
+        """The rotation parts ω, shape ``(..., 3)``."""
+        return self._data[..., 3:]
+
+    @property
+    def theta(self) -> Any:
+        """The magnitudes: ``|ω|``, or ``|v|`` where ω = 0; shape ``(...)``."""
+        nw = _norm(self.w)
+        return np.where(nw > 0.0, nw, _norm(self.v))[()]
+
+    @property
+    def pitch(self) -> Any:
+        """The pitches ``ω·v / |ω|²``, infinite where ω = 0 (a translation); shape ``(...)``."""
+        nw = _norm(self.w)
+        safe = np.where(nw > 0.0, nw, 1.0)
+        h = np.einsum("...i,...i->...", self.w / safe[..., None], self.v) / safe
+        return np.where(nw > 0.0, h, np.inf)[()]
+
+    @property
+    def pole(self) -> FloatArray:
+        """The points ``ω × v / |ω|²`` of the axes nearest the origin (0 where ω = 0), (..., 3)."""
+        nw = _norm(self.w)[..., None]
+        safe = np.where(nw > 0.0, nw, 1.0)
+        return np.where(nw > 0.0, np.cross(self.w / safe, self.v) / safe, 0.0)
+
+    def unit(self) -> Twist3:
+        """The unit twists ``S / θ`` (:attr:`theta`), so that ``S = θ unit(S)``.
+
+        Returns
+        -------
+        Twist3, same batch shape
+
+        Raises
+        ------
+        ValueError
+            For a zero twist.
+
+        Examples
+        --------
+        >>> from posekit import Twist3
+        >>> Twist3([0, 0, 2, 0, 0, 4]).unit().S
+        array([0. , 0. , 0.5, 0. , 0. , 1. ])
+        """
+        theta = np.asarray(self.theta)
+        raise_where(theta == 0.0, "S: the zero twist has no unit twist")
+        return Twist3._wrap(self._data / theta[..., None])
+
+    # -- maps -----------------------------------------------------------------------------
+
+    def se3(self) -> FloatArray:
+        """The se(3) matrices ``[[ [ω]x, v ], [0, 0]]`` (:func:`~posekit.skewa`).
+
+        Returns
+        -------
+        ndarray, shape (..., 4, 4)
+
+        Examples
+        --------
+        >>> from posekit import Twist3
+        >>> Twist3([1, 2, 3, 0, 0, 0]).se3()[:3, 3]
+        array([1., 2., 3.])
+        """
+        return skewa(self._data)
+
+    def exp(self, theta: object = None) -> SE3:
+        """The rigid motions ``exp(skewa(θ S))`` (:func:`~posekit.trexp`); ``θ = 1`` if omitted.
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (...), optional
+            Multiplies the twists; broadcasts against the batch shape (one twist and θ of
+            shape (50,) give 50 motions along the screw).
+
+        Returns
+        -------
+        SE3, batch shape broadcast(theta, self)
+
+        Raises
+        ------
+        ValueError
+            For non-finite theta or batch shapes that do not broadcast.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from posekit import SE3, Twist3
+        >>> Twist3.UnitRevolute([1, 0, 0], [0, 0, 0]).exp(np.linspace(0, 1, 3)).isclose(
+        ...     SE3.Rx([0, 0.5, 1]))
+        array([ True,  True,  True])
+        """
+        if theta is None:
+            return SE3._wrap(trexp(self._data))
+        if type(theta) in FAST_SCALARS:
+            return SE3._wrap(trexp(finite_scalar(theta, "theta") * self._data))  # type: ignore[arg-type]
+        t = as_real(theta, "theta")
+        broadcast_shapes(t.shape, self.shape, ("theta", "the twists"))
+        return SE3._wrap(trexp(t[..., None] * self._data))
+
+    def transform(self, T: SE3) -> Twist3:
+        """The twists moved by the rigid motions T: ``Ad(T) S``, ``exp(Ad(T) S) = T exp(S) T⁻¹``.
+
+        A twist expressed in frame B becomes the same screw expressed in frame A for
+        ``T = ᴬTʙ`` (:func:`~posekit.tr2adjoint`).
+
+        Parameters
+        ----------
+        T : SE3
+            Batch shapes broadcast.
+
+        Returns
+        -------
+        Twist3, batch shape broadcast(T, self)
+
+        Raises
+        ------
+        TypeError
+            For a T that is not an SE3.
+        ValueError
+            For batch shapes that do not broadcast.
+
+        Examples
+        --------
+        >>> from posekit import SE3, Twist3
+        >>> tw = Twist3.UnitRevolute([0, 0, 1], [0, 0, 0]).transform(SE3.Trans(1, 0, 0))
+        >>> tw.pole + 0.0
+        array([1., 0., 0.])
+        """
+        if not isinstance(T, SE3):
+            raise TypeError(f"T: expected an SE3, got {describe(T)}")
+        broadcast_shapes(T.shape, self.shape, ("T", "the twists"))
+        return Twist3._wrap(np.matmul(tr2adjoint(T.A), self._data[..., None])[..., 0])
+
+    def jacl(self, inv: bool = False) -> FloatArray:
+        """The left Jacobians of SE(3) at the twists, or their inverses (:func:`~posekit.trjacl`).
+
+        ``exp(S + δ) ≈ exp(J_l(S) δ) exp(S)``, ``J_l = [[J_l(ω), Q(v, ω)], [0, J_l(ω)]]``.
+
+        Parameters
+        ----------
+        inv : bool
+            Return the inverse Jacobians.
+
+        Returns
+        -------
+        ndarray, shape (..., 6, 6)
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from posekit import Twist3
+        >>> tw = Twist3([0.1, 0.2, 0.3, 0.3, -0.2, 0.1])
+        >>> bool(np.allclose(tw.jacl() @ tw.jacl(inv=True), np.eye(6), atol=1e-15))
+        True
+        """
+        return trjacl(self._data, inv)
+
+    def jacr(self, inv: bool = False) -> FloatArray:
+        """The right Jacobians at the twists, or their inverses (:func:`~posekit.trjacr`).
+
+        ``exp(S + δ) ≈ exp(S) exp(J_r(S) δ)``, ``J_r(S) = J_l(-S)``.
+
+        Parameters
+        ----------
+        inv : bool
+            Return the inverse Jacobians.
+
+        Returns
+        -------
+        ndarray, shape (..., 6, 6)
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from posekit import Twist3
+        >>> tw = Twist3([0.1, 0.2, 0.3, 0.3, -0.2, 0.1])
+        >>> bool(np.allclose(tw.jacr(), Twist3(-tw.S).jacl(), atol=1e-16))
+        True
+        """
+        return trjacr(self._data, inv)
+
+    # -- text -----------------------------------------------------------------------------
+
+    def _line(self, x: list[float]) -> str:
+        v, w = (", ".join(f"{c + 0.0:.4g}" for c in part) for part in (x[:3], x[3:]))
+        return f"({v}; {w})"
+
+    def _str_single(self) -> str:
+        return self._line(self._data.tolist())
+
+    def _str_lines(self, flat: FloatArray) -> list[str]:
+        return [self._line(x) for x in flat.tolist()]
