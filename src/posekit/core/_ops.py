@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from operator import mul
 from typing import Any
 
 import numpy as np
@@ -100,9 +101,11 @@ def assemble(
     """
     if batch is None:
         return np.array(entries).reshape(n, n)
-    out = np.empty((*batch, n * n), dtype=dtype)
+    # start from zeros (calloc) and skip the constant zero entries: fewer strided writes
+    out = np.zeros((*batch, n * n), dtype=dtype)
     for k, e in enumerate(entries):
-        out[..., k] = e
+        if type(e) is not float or e != 0.0:
+            out[..., k] = e
     return out.reshape((*batch, n, n))
 
 
@@ -175,7 +178,7 @@ def scaled(c: Sequence[Any], batch: tuple[int, ...] | None) -> tuple[list[Any], 
     ``m sqrt(n2)``.
     """
     if batch is None:
-        n2 = sum(x * x for x in c)
+        n2 = sum(map(mul, c, c))
         if 1e-280 <= n2 <= 1e280 or not any(c):
             return list(c), n2, 1.0
         m = max(abs(x) for x in c)

@@ -219,6 +219,9 @@ for _t in (np.float32, np.float64):
     _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 4.0 * float(np.finfo(_t).eps)
 
 
+_TOL64 = _LOCK_TOL[np.float64]
+
+
 def lock_tol(dtype: Any) -> float:
     """Below this sine (cosine) of the middle angle a sequence is at gimbal lock."""
     return _LOCK_TOL[dtype]
@@ -310,9 +313,12 @@ def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     >>> pk.tr2eul(pk.eul2r(0.1, -0.2, 0.3))  # (-π + 0.1, 0.2, -π + 0.3)
     array([-3.04159265,  0.2       , -2.84159265])
     """
+    r = single_entries(R)
+    if r is not None and not flip and unit == "rad":
+        return np.array(_zyz_angles(r, False, _TOL64, ScalarOps))
     r, batch, dtype, xp = rotation_in(R)
     tol = lock_tol(dtype)
-    a, b, c = ZYZ.extract(r, False, tol, xp)
+    a, b, c = _zyz_angles(r, False, tol, xp)
     if flip:
         moved = xp.hypot(r[2], r[5]) > tol
         a = xp.where(moved, xp.wrap(a + PI), a)

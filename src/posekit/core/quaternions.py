@@ -20,7 +20,6 @@ scalar-last layout
 from __future__ import annotations
 
 import math
-from operator import itemgetter
 from typing import Any
 
 import numpy as np
@@ -141,44 +140,53 @@ def q2tr(q: object) -> FloatArray:
     return _q2r(q, True)
 
 
-def _k_values(r: Any) -> tuple[Any, ...]:
-    """The ten distinct entries of the symmetric ``K = 4 q qᵀ`` of a rotation.
-
-    The four diagonal entries ``4s², 4x², 4y², 4z²`` first, then the off-diagonal ones
-    ``4sx, 4sy, 4sz, 4xy, 4xz, 4yz``; column k of K is ``_K_COLUMNS[k]`` of these.
-    """
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+def _k_diagonal(r: Any) -> tuple[Any, Any, Any, Any]:
+    """The diagonal ``4s², 4x², 4y², 4z²`` of the symmetric ``K = 4 q qᵀ`` of a rotation."""
+    r11, _, _, _, r22, _, _, _, r33 = r
     return (
         1.0 + r11 + r22 + r33,
         1.0 + r11 - r22 - r33,
         1.0 - r11 + r22 - r33,
         1.0 - r11 - r22 + r33,
-        r32 - r23,
-        r13 - r31,
-        r21 - r12,
-        r12 + r21,
-        r13 + r31,
-        r23 + r32,
     )
 
 
-_K_COLUMNS = ((0, 4, 5, 6), (4, 1, 7, 8), (5, 7, 2, 9), (6, 8, 9, 3))
-_K_PICK = tuple(itemgetter(*c) for c in _K_COLUMNS)
+def _k_column(i: int, r: Any) -> tuple[Any, Any, Any, Any]:
+    """Column ``i`` of K, ``4 qᵢ q``."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    if i == 0:
+        return 1.0 + r11 + r22 + r33, r32 - r23, r13 - r31, r21 - r12
+    if i == 1:
+        return r32 - r23, 1.0 + r11 - r22 - r33, r12 + r21, r13 + r31
+    if i == 2:
+        return r13 - r31, r12 + r21, 1.0 - r11 + r22 - r33, r23 + r32
+    return r21 - r12, r13 + r31, r23 + r32, 1.0 - r11 - r22 + r33
 
 
 def _shepperd_single(r: list[float]) -> list[float]:
-    k = _k_values(r)
-    d = k[:4]
-    s, x, y, z = _K_PICK[d.index(max(d))](k)
-    n = math.sqrt(s * s + x * x + y * y + z * z)
-    f = 1.0 / n if s >= 0.0 else -1.0 / n
+    # the largest diagonal entry of K, as argmax picks it (ties to the lower index)
+    r11, r22, r33 = r[0], r[4], r[8]
+    t = r11 + r22 + r33
+    if t >= r11 and t >= r22 and t >= r33:
+        i = 0
+    elif r11 >= r22 and r11 >= r33:
+        i = 1
+    else:
+        i = 2 if r22 >= r33 else 3
+    s, x, y, z = _k_column(i, r)
+    f = 1.0 / math.sqrt(s * s + x * x + y * y + z * z)
+    if s < 0.0:
+        f = -f
     return [s * f, x * f, y * f, z * f]
 
 
 def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
-    k = stack_last(_k_values(r), batch, dtype)
-    cols = np.array(_K_COLUMNS)[np.argmax(k[..., :4], axis=-1)]
-    q = np.take_along_axis(k, cols, axis=-1)
+    pick = np.argmax(stack_last(_k_diagonal(r), batch, dtype), axis=-1)
+    q = np.empty((*batch, 4), dtype=dtype)
+    for i in range(4):
+        m = pick == i
+        if np.any(m):
+            q[m] = np.stack(_k_column(i, [x[m] for x in r]), axis=-1)
     n = np.sqrt(np.einsum("...i,...i->...", q, q))
     q *= (np.where(q[..., 0] >= 0.0, 1.0, -1.0) / n)[..., None]
     return q

@@ -13,9 +13,14 @@ ranges
 
 from __future__ import annotations
 
+import numpy as np
+
 from .._checks import FloatArray
+from ._ops import ScalarOps, single_entries
 from .euler import (
+    _TOL64,
     XYZ,
+    _xyz_angles,
     angles_in,
     angles_out,
     lock_tol,
@@ -111,6 +116,10 @@ def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     array([0.1, 0.2, 0.3])
     """
     xyz = order_choice(order)
+    if xyz and unit == "rad":
+        r = single_entries(R)
+        if r is not None:
+            return np.array(_xyz_angles(r, False, _TOL64, ScalarOps))
     r, batch, dtype, xp = rotation_in(R)
     tol = lock_tol(dtype)
     if xyz:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import assemble, entries
+from ._ops import assemble
 from .rotations import default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -274,7 +274,13 @@ def trinv(T: object) -> FloatArray:
         if math.isfinite(sum(e)):
             return assemble(_inverse_entries(e), None, 4, np.float64)
     a = as_shaped(T, "T", (4, 4))
-    return assemble(_inverse_entries(entries(a, 4)), a.shape[:-2], 4, a.dtype)
+    Rt = np.swapaxes(a[..., :3, :3], -1, -2)
+    out = np.empty_like(a)
+    out[..., :3, :3] = Rt
+    out[..., :3, 3] = np.einsum("...ij,...j->...i", Rt, a[..., :3, 3])
+    np.negative(out[..., :3, 3], out=out[..., :3, 3])
+    out[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+    return out
 
 
 def homtrans(T: object, points: object) -> FloatArray:
@@ -311,9 +317,9 @@ def homtrans(T: object, points: object) -> FloatArray:
         out = p @ r.T
     else:
         broadcast_shapes(r.shape[:-2], p.shape[:-1], ("T", "points"))
-        out = np.matmul(r, p[..., None])[..., 0]
+        out = np.einsum("...ij,...j->...i", r, p)
     if t is not None:
-        out = out + t
+        out += t
     return out
 
 
