@@ -8,10 +8,11 @@ namespaces below, so that the same formula serves both without being kept in ste
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from operator import mul
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -196,3 +197,71 @@ def scaled(c: Sequence[Any], batch: tuple[int, ...] | None) -> tuple[list[Any], 
     m = np.where(bad & (m > 0.0), m, 1.0)
     u = [x / m for x in c]
     return u, sum(x * x for x in u), m
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+#: Batches longer than this are evaluated in blocks of ``BLOCK`` poses, so that each
+#: formula's temporaries stay in cache and the peak memory stays near the output's size.
+BLOCK = 8192
+
+
+def blockwise(trails: tuple[int | None, ...]) -> Callable[[_F], _F]:
+    """Evaluate a batched function in blocks of :data:`BLOCK` poses along one batch axis.
+
+    ``trails[k]`` is the number of trailing (non-batch) dimensions of positional argument
+    k, None for an argument that is not an array (the first array argument decides).
+    Only flat batches are split: every array argument has at most one batch dimension
+    and those present have the same length N > 2 BLOCK; anything else, and keyword
+    arguments, pass through unchanged, so the result is the unblocked one. An error raised
+    in a block is raised again from the whole input, so its message names the right batch
+    index. The loop runs over blocks, never over poses.
+    """
+
+    def decorate(f: _F) -> _F:
+        ref = next(k for k, t in enumerate(trails) if t is not None)
+        lead = trails[ref] + 1  # type: ignore[operator]
+
+        @functools.wraps(f)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            x = args[ref] if len(args) > ref else None
+            if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
+                return f(*args, **kwargs)
+            n = len(x)
+            split = []
+            for a, t in zip(args, trails, strict=False):
+                if t is None:
+                    split.append(False)
+                elif type(a) is np.ndarray and a.ndim == t + 1 and len(a) == n:
+                    split.append(True)
+                elif type(a) is np.ndarray and a.ndim > t:
+                    return f(*args, **kwargs)
+                else:
+                    split.append(False)
+            split += [False] * (len(args) - len(split))
+            try:
+                return _by_blocks(f, args, split, n, kwargs)
+            except (ValueError, TypeError):
+                return f(*args, **kwargs)
+
+        return wrapper  # type: ignore[return-value]
+
+    return decorate
+
+
+def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs: Any) -> Any:
+    def part(i: int) -> Any:
+        sliced = (a[i : i + BLOCK] if s else a for a, s in zip(args, split, strict=True))
+        return f(*sliced, **kwargs)
+
+    first = part(0)
+    single = not isinstance(first, tuple)
+    firsts = (first,) if single else first
+    outs = [np.empty((n, *p.shape[1:]), dtype=p.dtype) for p in firsts]
+    for o, p in zip(outs, firsts, strict=True):
+        o[:BLOCK] = p
+    for i in range(BLOCK, n, BLOCK):
+        res = part(i)
+        for o, p in zip(outs, (res,) if single else res, strict=True):
+            o[i : i + BLOCK] = p
+    return outs[0] if single else tuple(outs)

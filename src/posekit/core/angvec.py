@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
-from ._ops import scaled, single_vector, stack_last
+from ._ops import blockwise, scaled, single_vector, stack_last
 from .euler import matrix_out
 from .quaternions import shepperd
 
@@ -82,6 +82,7 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     return matrix_out(r, batch, np.result_type(ta, va), hom)
 
 
+@blockwise((0, 1))
 def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Rotation by ``theta`` about the axis ``v`` (Rodrigues' formula).
 
@@ -114,6 +115,7 @@ def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, False)
 
 
+@blockwise((0, 1))
 def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[angvec2r(θ, v), 0], [0, 1]]``.
 
@@ -136,6 +138,7 @@ def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, True)
 
 
+@blockwise((2,))
 def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     """Angle and unit axis ``(θ, n)`` of a rotation, ``R = angvec2r(θ, n)``.
 

@@ -32,7 +32,18 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_rotation_part, choice, three, unit_factor
-from ._ops import F64, PI, ArrayOps, Ops, ScalarOps, assemble, entries, single_entries, stack_last
+from ._ops import (
+    F64,
+    PI,
+    ArrayOps,
+    Ops,
+    ScalarOps,
+    assemble,
+    blockwise,
+    entries,
+    single_entries,
+    stack_last,
+)
 from .rotations import hom_entries
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
@@ -244,6 +255,7 @@ def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
     return matrix_out(ZYZ.matrix(a, b, c, xp), batch, dtype, hom)
 
 
+@blockwise((1,))
 def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -266,6 +278,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, False)
 
 
+@blockwise((1,))
 def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform from ZYZ Euler angles: ``[[Rz(φ) Ry(θ) Rz(ψ), 0], [0, 1]]``.
 
@@ -287,6 +300,7 @@ def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, True)
 
 
+@blockwise((2,))
 def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     """ZYZ Euler angles ``(φ, θ, ψ)`` of a rotation, ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -338,6 +352,7 @@ def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArr
     return matrix_out(p.matrix(a, b, c, xp), batch, dtype, hom)
 
 
+@blockwise((None, 1))
 def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
 
@@ -365,6 +380,7 @@ def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, False)
 
 
+@blockwise((None, 1))
 def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[euler2r(seq, a, b, c), 0], [0, 1]]``.
 
@@ -388,6 +404,7 @@ def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, True)
 
 
+@blockwise((2, None))
 def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
     """Angles ``(a, b, c)`` of a rotation in any Euler/Cardan sequence (scipy's rule).
 

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, as_shaped, raise_where
-from ._ops import ArrayOps, Ops, ScalarOps, assemble, single_vector, stack_last
+from ._ops import ArrayOps, Ops, ScalarOps, assemble, blockwise, single_vector, stack_last
 from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import shepperd
@@ -150,6 +150,7 @@ def _check_skew(S: FloatArray, name: str) -> None:
 # -- exponential and logarithm -----------------------------------------------------
 
 
+@blockwise((1,))
 def trexp(x: object) -> FloatArray:
     """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
 
@@ -194,6 +195,7 @@ def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
     return (k * x, k * y, k * z), theta
 
 
+@blockwise((2,))
 def trlog(T: object, twist: bool = False) -> FloatArray:
     """Logarithm of SO(3) or SE(3): the inverse of :func:`trexp`.
 
@@ -314,6 +316,7 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     return out
 
 
+@blockwise((1,))
 def trjacl(x: object, inv: bool = False) -> FloatArray:
     """Left Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)``.
 
@@ -343,6 +346,7 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, True, inv)
 
 
+@blockwise((1,))
 def trjacr(x: object, inv: bool = False) -> FloatArray:
     """Right Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
 

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import assemble, scaled, single_entries, single_vector, stack_last
+from ._ops import assemble, blockwise, scaled, single_entries, single_vector, stack_last
 from .euler import rotation_in
 from .rotations import hom_entries
 
@@ -91,6 +91,7 @@ def _q2r(q: object, hom: bool) -> FloatArray:
     return assemble(e, batch, 3, dtype)
 
 
+@blockwise((1,))
 def q2r(q: object) -> FloatArray:
     """Rotation matrix of a quaternion ``q = [s, x, y, z]``.
 
@@ -120,6 +121,7 @@ def q2r(q: object) -> FloatArray:
     return _q2r(q, False)
 
 
+@blockwise((1,))
 def q2tr(q: object) -> FloatArray:
     """Homogeneous transform ``[[q2r(q), 0], [0, 1]]`` of a quaternion.
 
@@ -192,6 +194,7 @@ def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
     return q
 
 
+@blockwise((2,))
 def r2q(R: object) -> FloatArray:
     """Unit quaternion ``[s, x, y, z]`` of a rotation, with ``s >= 0`` (Shepperd's method).
 
@@ -246,6 +249,7 @@ def _hamilton(p: Any, q: Any) -> tuple[Any, ...]:
     )
 
 
+@blockwise((1, 1))
 def qqmul(q1: object, q2: object) -> FloatArray:
     """Hamilton product ``q1 ⊗ q2 = (s1 s2 - v1·v2, s1 v2 + s2 v1 + v1 × v2)``.
 
@@ -273,6 +277,7 @@ def qqmul(q1: object, q2: object) -> FloatArray:
     return stack_last(_hamilton(p, q), batch, np.result_type(dp, dq))
 
 
+@blockwise((1,))
 def qconj(q: object) -> FloatArray:
     """Conjugate ``q* = (s, -v)``; the inverse rotation of a unit quaternion.
 
@@ -294,6 +299,7 @@ def qconj(q: object) -> FloatArray:
     return stack_last((w, -x, -y, -z), batch, dtype)
 
 
+@blockwise((1,))
 def qnorm(q: object) -> Any:
     """Norm ``|q| = sqrt(s² + x² + y² + z²)``.
 
@@ -318,6 +324,7 @@ def qnorm(q: object) -> Any:
     return m * np.sqrt(n2)
 
 
+@blockwise((1,))
 def qunit(q: object) -> FloatArray:
     """The unit quaternion ``q / |q|``; a quaternion already unit to rounding is returned as is.
 
@@ -358,6 +365,7 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
     return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
 
 
+@blockwise((1,))
 def qinv(q: object) -> FloatArray:
     """Inverse ``q⁻¹ = q* / |q|²``, so that ``q ⊗ q⁻¹ = (1, 0, 0, 0)``.
 
@@ -399,6 +407,7 @@ def _rotate(q: Any, v: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
+@blockwise((1, 1))
 def qvmul(q: object, v: object) -> FloatArray:
     """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
 

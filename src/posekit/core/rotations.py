@@ -25,7 +25,7 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import assemble, entries, stack_last
+from ._ops import assemble, blockwise, entries, stack_last
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -69,6 +69,7 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     return assemble(e, batch, 3, dtype)
 
 
+@blockwise((0,))
 def rotx(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the x-axis.
 
@@ -96,6 +97,7 @@ def rotx(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("x", theta, unit, False)
 
 
+@blockwise((0,))
 def roty(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the y-axis.
 
@@ -121,6 +123,7 @@ def roty(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("y", theta, unit, False)
 
 
+@blockwise((0,))
 def rotz(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the z-axis.
 
@@ -146,6 +149,7 @@ def rotz(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("z", theta, unit, False)
 
 
+@blockwise((1,))
 def skew(v: object) -> FloatArray:
     """Skew-symmetric matrix of a 3-vector.
 
@@ -172,6 +176,7 @@ def skew(v: object) -> FloatArray:
     return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
 
 
+@blockwise((2,))
 def vex(S: object) -> FloatArray:
     """The 3-vector of a skew-symmetric matrix, the inverse of :func:`skew`.
 

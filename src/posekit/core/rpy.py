@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import FloatArray
-from ._ops import ScalarOps, single_entries
+from ._ops import ScalarOps, blockwise, single_entries
 from .euler import (
     _TOL64,
     XYZ,
@@ -42,6 +42,7 @@ def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArr
     return matrix_out(e, batch, dtype, hom)
 
 
+@blockwise((1,))
 def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Rotation matrix from roll, pitch and yaw.
 
@@ -68,6 +69,7 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     return _rpy(angles, order, unit, False)
 
 
+@blockwise((1,))
 def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[rpy2r(roll, pitch, yaw, order), 0], [0, 1]]``.
 
@@ -90,6 +92,7 @@ def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray
     return _rpy(angles, order, unit, True)
 
 
+@blockwise((2,))
 def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Roll, pitch and yaw ``(r, p, y)`` of a rotation, the inverse of :func:`rpy2r`.
 

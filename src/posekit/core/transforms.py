@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import assemble
+from ._ops import assemble, blockwise
 from .rotations import default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
 ]
 
 
+@blockwise((0,))
 def trotx(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the x-axis: ``[[Rx(θ), 0], [0, 1]]``.
 
@@ -59,6 +60,7 @@ def trotx(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("x", theta, unit, True)
 
 
+@blockwise((0,))
 def troty(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the y-axis: ``[[Ry(θ), 0], [0, 1]]``.
 
@@ -80,6 +82,7 @@ def troty(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("y", theta, unit, True)
 
 
+@blockwise((0,))
 def trotz(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the z-axis: ``[[Rz(θ), 0], [0, 1]]``.
 

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import scaled
+from ._ops import blockwise, scaled
 from .euler import matrix_out
 
 __all__ = ["oa2r", "oa2tr"]
@@ -58,6 +58,7 @@ def _oa(o: object, a: object, hom: bool) -> FloatArray:
     return matrix_out(e, batch, np.result_type(ov, av), hom)
 
 
+@blockwise((1, 1))
 def oa2r(o: object, a: object) -> FloatArray:
     """Rotation matrix from an orientation and an approach vector: ``R = [n o' â]``.
 
@@ -91,6 +92,7 @@ def oa2r(o: object, a: object) -> FloatArray:
     return _oa(o, a, False)
 
 
+@blockwise((1, 1))
 def oa2tr(o: object, a: object) -> FloatArray:
     """Homogeneous transform ``[[oa2r(o, a), 0], [0, 1]]``.
 
