@@ -37,6 +37,7 @@ CASES = {
     "tr2rpy": (pk.tr2rpy, ("T",), {}),
     "q2r": (pk.q2r, ("q",), {}),
     "r2q": (pk.r2q, ("R",), {}),
+    "r2q of transforms": (pk.r2q, ("T",), {}),
     "qqmul": (pk.qqmul, ("q", "q2"), {}),
     "qvmul": (pk.qvmul, ("q", "v"), {}),
     "qnorm": (pk.qnorm, ("q",), {}),
@@ -46,6 +47,7 @@ CASES = {
     "trlog": (pk.trlog, ("T",), {"twist": True}),
     "trjacl": (pk.trjacl, ("v",), {"inv": True}),
     "oa2r": (pk.oa2r, ("v", "angles"), {}),
+    "trinv": (pk.trinv, ("T",), {}),
 }
 
 

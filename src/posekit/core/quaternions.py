@@ -182,13 +182,19 @@ def _shepperd_single(r: list[float]) -> list[float]:
     return [s * f, x * f, y * f, z * f]
 
 
+#: Column k of K as indices into :func:`_k_values`.
+_K_COLUMNS = np.array(((0, 4, 5, 6), (4, 1, 7, 8), (5, 7, 2, 9), (6, 8, 9, 3)))
+
+
+def _k_values(r: Any) -> tuple[Any, ...]:
+    """The ten distinct entries of K: the diagonal, then ``K01 K02 K03 K12 K13 K23``."""
+    c0, c1, c2 = (_k_column(i, r) for i in range(3))
+    return (*_k_diagonal(r), *c0[1:], *c1[2:], c2[3])
+
+
 def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
-    pick = np.argmax(stack_last(_k_diagonal(r), batch, dtype), axis=-1)
-    q = np.empty((*batch, 4), dtype=dtype)
-    for i in range(4):
-        m = pick == i
-        if np.any(m):
-            q[m] = np.stack(_k_column(i, [x[m] for x in r]), axis=-1)
+    k = stack_last(_k_values(r), batch, dtype)
+    q = np.take_along_axis(k, _K_COLUMNS[np.argmax(k[..., :4], axis=-1)], axis=-1)
     n = np.sqrt(np.einsum("...i,...i->...", q, q))
     q *= (np.where(q[..., 0] >= 0.0, 1.0, -1.0) / n)[..., None]
     return q

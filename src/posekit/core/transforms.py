@@ -251,6 +251,7 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
+@blockwise((2,))
 def trinv(T: object) -> FloatArray:
     """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
 
