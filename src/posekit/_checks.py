@@ -63,7 +63,11 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
             kind, f"{describe(x)} of dtype {a.dtype}"
         )
         raise TypeError(f"{name}: expected real numbers, got {what}")
-    if finite and not np.isfinite(a).all():
+    if (
+        finite
+        and not (math.isfinite(sum(a.ravel().tolist())) if a.size <= 16 else False)
+        and not np.isfinite(a).all()
+    ):
         bad = np.argwhere(~np.isfinite(a))
         where = "" if a.ndim == 0 else f" at index {tuple(int(i) for i in bad[0])}"
         raise ValueError(f"{name}: expected finite numbers, got NaN or infinity{where}")

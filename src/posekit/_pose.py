@@ -82,6 +82,10 @@ def check_rotations(
 ) -> None:
     """Raise ``ValueError``, saying by how much, unless every R is a rotation (``isrot``)."""
     tol = default_atol(R, atol)
+    if R.ndim == 2:
+        e1, d1 = rotation_error(R)
+        if e1 <= tol and d1 > 0.0:
+            return
     err, det = (np.asarray(x) for x in rotation_error(R))
     bad = ~((err <= tol) & (det > 0.0))
     if np.any(bad):

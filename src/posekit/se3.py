@@ -41,6 +41,11 @@ __all__ = ["SE3"]
 def check_transforms(T: FloatArray, name: str, atol: float | None) -> None:
     """Raise ``ValueError``, saying by how much, unless every T is a rigid transform."""
     tol = default_atol(T, atol)
+    if T.ndim == 2:
+        b0, b1, b2, b3 = T[3].tolist()
+        if max(abs(b0), abs(b1), abs(b2), abs(b3 - 1.0)) <= tol:
+            check_rotations(T[:3, :3], name, atol, "a rigid transform with a rotation part")
+            return
     last = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], dtype=T.dtype)).max(axis=-1)
     if np.any(last > tol):
         i, where = first_bad(last > tol)

@@ -279,9 +279,12 @@ def _gram_det(r: Any, xp_max: Any, xp_abs: Any) -> tuple[Any, Any]:
         r11 * r13 + r21 * r23 + r31 * r33,
         r12 * r13 + r22 * r23 + r32 * r33,
     )
-    err = xp_abs(g[0])
-    for x in g[1:]:
-        err = xp_max(err, xp_abs(x))
+    if xp_max is max:
+        err = max(map(abs, g))
+    else:
+        err = xp_abs(g[0])
+        for x in g[1:]:
+            err = xp_max(err, xp_abs(x))
     det = (
         r11 * (r22 * r33 - r23 * r32)
         - r12 * (r21 * r33 - r23 * r31)

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import assemble, blockwise
+from ._ops import assemble, blockwise, single_vector
 from .rotations import default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -309,6 +309,19 @@ def homtrans(T: object, points: object) -> FloatArray:
     >>> pk.homtrans(pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"), [1, 0, 0]).round(12)
     array([1., 1., 0.])
     """
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        p1 = single_vector(points, 3)
+        if p1 is not None:
+            e = T.ravel().tolist()
+            if math.isfinite(sum(e)):
+                x, y, z = p1
+                return np.array(
+                    (
+                        e[0] * x + e[1] * y + e[2] * z + e[3],
+                        e[4] * x + e[5] * y + e[6] * z + e[7],
+                        e[8] * x + e[9] * y + e[10] * z + e[11],
+                    )
+                )
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         r, t = a[..., :3, :3], a[..., :3, 3]
