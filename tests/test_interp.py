@@ -350,11 +350,12 @@ def test_trinterp_s_shapes_with_batched_pairs(rng, s_shape, out_batch):
     for idx in np.ndindex(out_batch):
         k = idx[-1]
         single = pk.trinterp(T0[k], T1[k], float(sb[idx]))
-        np.testing.assert_allclose(Ts[idx], single, atol=EPS, rtol=0)
+        # the single-pose path uses libm's sin/atan2, NumPy its own: a few ulp apart
+        np.testing.assert_allclose(Ts[idx], single, atol=4 * EPS, rtol=0)
     # one pose against a batch of the other
     assert pk.trinterp(T0[0], T1, 0.3).shape == (5, 4, 4)
     np.testing.assert_allclose(
-        pk.trinterp(T0[0], T1, 0.3)[2], pk.trinterp(T0[0], T1[2], 0.3), atol=EPS, rtol=0
+        pk.trinterp(T0[0], T1, 0.3)[2], pk.trinterp(T0[0], T1[2], 0.3), atol=4 * EPS, rtol=0
     )
 
 
@@ -392,3 +393,18 @@ def test_trinterp_errors():
         pk.trinterp(T, T, math.inf)
     with pytest.raises(TypeError, match=r"s: expected real numbers"):
         pk.trinterp(T, T, "half")
+
+
+@pytest.mark.parametrize("s", [0.25, 0.5, 0.9, 1.5])
+def test_single_pose_path_equals_the_batched_one(s: float) -> None:
+    rng = np.random.default_rng(11)
+    T0, T1 = pk.rand_tr(rng, (20,)), pk.rand_tr(rng, (20,))
+    T1[0] = T0[0]  # the same pose
+    T1[1, :3, :3] = T0[1, :3, :3] @ pk.rotx(np.pi)  # 180 degrees apart
+    T1[2, :3, :3] = T0[2, :3, :3] @ pk.roty(1e-9)  # almost the same rotation
+    for a, b in zip(T0, T1, strict=True):
+        batched = pk.trinterp(a[None], b[None], s)[0]
+        np.testing.assert_allclose(pk.trinterp(a, b, s), batched, atol=4 * EPS, rtol=0)
+        R = pk.trinterp(a[:3, :3], b[:3, :3], s)
+        np.testing.assert_allclose(R, batched[:3, :3], atol=4 * EPS, rtol=0)
+    np.testing.assert_allclose(pk.trinterp(T1[3], s), pk.trinterp(np.eye(4), T1[3], s), atol=0)

@@ -20,12 +20,16 @@ broadcasting
 
 from __future__ import annotations
 
+import math
+from operator import mul
 from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, broadcast_shapes, raise_where
-from .quaternions import q2r, r2q, unit_quaternion
+from .._checks import FAST_SCALARS, FloatArray, as_real, broadcast_shapes, raise_where
+from ._ops import F64, ArrayOps, Ops, ScalarOps, assemble
+from .quaternions import _r_entries, _shepperd_single, q2r, r2q, unit_quaternion
+from .rotations import hom_entries
 
 __all__ = ["qslerp", "trinterp"]
 
@@ -35,6 +39,44 @@ _LINEAR = 1e-8
 
 def _norm(a: Any) -> Any:
     return np.sqrt(np.einsum("...i,...i->...", a, a))
+
+
+def _weights(omega: Any, t: Any, xp: Ops) -> tuple[Any, Any]:
+    """The slerp weights ``sin((1 - t) Ω) / sin Ω`` and ``sin(t Ω) / sin Ω``."""
+    small = omega < _LINEAR
+    so = xp.where(small, 1.0, xp.sin(omega))
+    w0 = xp.where(small, 1.0 - t, xp.sin((1.0 - t) * omega) / so)
+    w1 = xp.where(small, t, xp.sin(t * omega) / so)
+    return w0, w1
+
+
+def _single(e0: list[float] | None, e1: list[float], n: int, t: float) -> FloatArray:
+    """trinterp of one pair of float64 matrices (flat entries, ``n`` = 3 or 4; ``e0`` None
+    for the identity) at one fraction, on Python floats."""
+    rot = (0, 1, 2, 4, 5, 6, 8, 9, 10) if n == 4 else tuple(range(9))
+    q0 = _shepperd_single([e0[i] for i in rot]) if e0 is not None else [1.0, 0.0, 0.0, 0.0]
+    q1 = _shepperd_single([e1[i] for i in rot])
+    if sum(map(mul, q0, q1)) < 0.0:
+        q1 = [-x for x in q1]
+    d = math.sqrt(sum((x - y) ** 2 for x, y in zip(q0, q1, strict=True)))
+    omega = 2.0 * math.atan2(d, math.sqrt(sum((x + y) ** 2 for x, y in zip(q0, q1, strict=True))))
+    w0, w1 = _weights(omega, t, ScalarOps)
+    q = [w0 * x + w1 * y for x, y in zip(q0, q1, strict=True)]
+    r = _r_entries(q[0], q[1], q[2], q[3], 2.0 / sum(map(mul, q, q)))
+    if n == 3:
+        return assemble(r, None, 3, np.float64)
+    p0 = (e0[3], e0[7], e0[11]) if e0 is not None else (0.0, 0.0, 0.0)
+    p = tuple((1.0 - t) * a + t * b for a, b in zip(p0, (e1[3], e1[7], e1[11]), strict=True))
+    return assemble(hom_entries(r, p), None, 4, np.float64)
+
+
+def _flat(T: object) -> list[float] | None:
+    """The entries of a single finite float64 3x3 or 4x4 array, else None."""
+    if type(T) is np.ndarray and T.dtype is F64 and T.shape in ((3, 3), (4, 4)):
+        e: list[float] = T.ravel().tolist()
+        if math.isfinite(sum(e)):
+            return e
+    return None
 
 
 def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArray:
@@ -82,10 +124,7 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
             omega >= np.pi,
             "q0 and q1: antipodal with shortest=False, the path is undetermined",
         )
-    small = omega < _LINEAR
-    so = np.where(small, 1.0, np.sin(omega))
-    w0 = np.where(small, 1.0 - t, np.sin((1.0 - t) * omega) / so)
-    w1 = np.where(small, t, np.sin(t * omega) / so)
+    w0, w1 = _weights(omega, t, ArrayOps)
     out = w0[..., None] * a + w1[..., None] * b
     return np.broadcast_to(out, (*batch, 4)).copy()
 
@@ -115,6 +154,21 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     >>> Ts.shape, Ts[2, :3, 3]
     ((5, 4, 4), array([1., 0., 0.]))
     """
+    if type(s if s is not None else T1) in FAST_SCALARS:
+        one = s is None
+        e1, e0 = _flat(T0 if one else T1), None if one else _flat(T0)
+        frac = float(s if not one else T1)  # type: ignore[arg-type]
+        if (
+            e1 is not None
+            and (one or (e0 is not None and len(e0) == len(e1)))
+            and (math.isfinite(frac))
+        ):
+            n = 4 if len(e1) == 16 else 3
+            if frac == 0.0:
+                return np.eye(n) if one else np.array(T0)
+            if frac == 1.0:
+                return np.array(T0 if one else T1)
+            return _single(e0, e1, n, frac)
     a0: FloatArray
     if s is None:
         s, T1 = T1, T0
