@@ -402,8 +402,13 @@ def test_single_pose_path_equals_the_batched_one(s: float) -> None:
     T1[0] = T0[0]  # the same pose
     T1[1, :3, :3] = T0[1, :3, :3] @ pk.rotx(np.pi)  # 180 degrees apart
     T1[2, :3, :3] = T0[2, :3, :3] @ pk.roty(1e-9)  # almost the same rotation
-    for a, b in zip(T0, T1, strict=True):
+    for k, (a, b) in enumerate(zip(T0, T1, strict=True)):
         batched = pk.trinterp(a[None], b[None], s)[0]
+        if k == 1:  # 180 degrees: both turning directions are geodesics; rounding picks one
+            for T in (pk.trinterp(a, b, s), batched):
+                assert abs(pk.angdist(a, T) - min(s, 2 - s) * np.pi) <= 1e-14
+                assert abs(pk.angdist(T, b) - abs(1 - s) * np.pi) <= 1e-14
+            continue
         np.testing.assert_allclose(pk.trinterp(a, b, s), batched, atol=4 * EPS, rtol=0)
         R = pk.trinterp(a[:3, :3], b[:3, :3], s)
         np.testing.assert_allclose(R, batched[:3, :3], atol=4 * EPS, rtol=0)
