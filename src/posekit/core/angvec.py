@@ -23,9 +23,9 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
-from ._ops import blockwise, scaled, single_vector, stack_last
+from ._ops import blockwise, scaled, single_entries, single_vector, stack_last
 from .euler import matrix_out
-from .quaternions import shepperd
+from .quaternions import _shepperd_single, shepperd
 
 __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
 
@@ -138,7 +138,6 @@ def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, True)
 
 
-@blockwise((2,))
 def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     """Angle and unit axis ``(θ, n)`` of a rotation, ``R = angvec2r(θ, n)``.
 
@@ -163,6 +162,18 @@ def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     >>> float(theta), n
     (0.5, array([0., 1., 0.]))
     """
+    r = single_entries(R)
+    if r is not None and unit == "rad":
+        w, x, y, z = _shepperd_single(r)
+        n2 = x * x + y * y + z * z
+        if n2 >= 1e-280:
+            n = math.sqrt(n2)
+            return np.float64(2.0 * math.atan2(n, w)), np.array((x / n, y / n, z / n))
+    return _tr2angvec(R, unit)
+
+
+@blockwise((2, None))
+def _tr2angvec(R: object, unit: str) -> tuple[Any, FloatArray]:
     f = 1.0 if unit == "rad" else unit_factor(unit)
     q, batch, dtype = shepperd(R)
     (x, y, z), n2, m = scaled(q[1:], batch)

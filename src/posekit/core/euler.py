@@ -300,7 +300,6 @@ def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, True)
 
 
-@blockwise((2,))
 def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     """ZYZ Euler angles ``(φ, θ, ψ)`` of a rotation, ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -330,6 +329,11 @@ def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     r = single_entries(R)
     if r is not None and not flip and unit == "rad":
         return np.array(_zyz_angles(r, False, _TOL64, ScalarOps))
+    return _tr2eul(R, flip, unit)
+
+
+@blockwise((2, None, None))
+def _tr2eul(R: object, flip: bool, unit: str) -> FloatArray:
     r, batch, dtype, xp = rotation_in(R)
     tol = lock_tol(dtype)
     a, b, c = _zyz_angles(r, False, tol, xp)

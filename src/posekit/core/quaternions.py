@@ -81,6 +81,7 @@ def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
+@blockwise((1, None))
 def _q2r(q: object, hom: bool) -> FloatArray:
     c, batch, dtype = quat_in(q)
     (w, x, y, z), n2, _ = scaled(c, batch)
@@ -91,7 +92,6 @@ def _q2r(q: object, hom: bool) -> FloatArray:
     return assemble(e, batch, 3, dtype)
 
 
-@blockwise((1,))
 def q2r(q: object) -> FloatArray:
     """Rotation matrix of a quaternion ``q = [s, x, y, z]``.
 
@@ -118,10 +118,15 @@ def q2r(q: object) -> FloatArray:
     >>> bool(np.allclose(pk.q2r(q), pk.rotx(0.3), atol=1e-15))
     True
     """
+    e = single_vector(q, 4)
+    if e is not None:
+        w, x, y, z = e
+        n2 = w * w + x * x + y * y + z * z
+        if 1e-280 <= n2 <= 1e280:
+            return np.array(_r_entries(w, x, y, z, 2.0 / n2)).reshape(3, 3)
     return _q2r(q, False)
 
 
-@blockwise((1,))
 def q2tr(q: object) -> FloatArray:
     """Homogeneous transform ``[[q2r(q), 0], [0, 1]]`` of a quaternion.
 
@@ -200,7 +205,6 @@ def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
     return q
 
 
-@blockwise((2,))
 def r2q(R: object) -> FloatArray:
     """Unit quaternion ``[s, x, y, z]`` of a rotation, with ``s >= 0`` (Shepperd's method).
 
@@ -227,6 +231,11 @@ def r2q(R: object) -> FloatArray:
     r = single_entries(R)
     if r is not None:
         return np.array(_shepperd_single(r))
+    return _r2q(R)
+
+
+@blockwise((2,))
+def _r2q(R: object) -> FloatArray:
     r, batch, dtype, _ = rotation_in(R)
     return _shepperd_batch(r, batch or (), dtype)
 
@@ -255,7 +264,6 @@ def _hamilton(p: Any, q: Any) -> tuple[Any, ...]:
     )
 
 
-@blockwise((1, 1))
 def qqmul(q1: object, q2: object) -> FloatArray:
     """Hamilton product ``q1 ⊗ q2 = (s1 s2 - v1·v2, s1 v2 + s2 v1 + v1 × v2)``.
 
@@ -275,6 +283,16 @@ def qqmul(q1: object, q2: object) -> FloatArray:
     >>> pk.qqmul([0, 1, 0, 0], [0, 0, 1, 0])  # i j = k
     array([0., 0., 0., 1.])
     """
+    p1 = single_vector(q1, 4)
+    if p1 is not None:
+        p2 = single_vector(q2, 4)
+        if p2 is not None:
+            return np.array(_hamilton(p1, p2))
+    return _qqmul(q1, q2)
+
+
+@blockwise((1, 1))
+def _qqmul(q1: object, q2: object) -> FloatArray:
     p, bp, dp = quat_in(q1, "q1")
     q, bq, dq = quat_in(q2, "q2")
     if bp is None and bq is None:

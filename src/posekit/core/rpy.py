@@ -92,7 +92,6 @@ def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray
     return _rpy(angles, order, unit, True)
 
 
-@blockwise((2,))
 def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Roll, pitch and yaw ``(r, p, y)`` of a rotation, the inverse of :func:`rpy2r`.
 
@@ -123,6 +122,11 @@ def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
         r = single_entries(R)
         if r is not None:
             return np.array(_xyz_angles(r, False, _TOL64, ScalarOps))
+    return _tr2rpy(R, xyz, unit)
+
+
+@blockwise((2, None, None))
+def _tr2rpy(R: object, xyz: bool, unit: str) -> FloatArray:
     r, batch, dtype, xp = rotation_in(R)
     tol = lock_tol(dtype)
     if xyz:
