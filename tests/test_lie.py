@@ -641,3 +641,44 @@ def test_batch_equals_loop_adjoint(rng):
     assert Ad.shape == (3, 4, 6, 6)
     for idx in np.ndindex(3, 4):
         np.testing.assert_array_equal(Ad[idx], pk.tr2adjoint(T[idx]))
+
+
+def test_screw_twists_and_their_parameters():
+    S = pk.screw2tw([0, 0, 2], [1, 0, 0], pitch=0.5)
+    np.testing.assert_allclose(S, [0, -1, 0.5, 0, 0, 1], atol=1e-16, rtol=0)
+    theta, pitch, pole = pk.tw2screw(S)
+    assert (theta, pitch) == (1.0, 0.5)
+    np.testing.assert_allclose(pole, [1, 0, 0], atol=1e-16, rtol=0)
+    # exp of the revolute twist turns (2, 0, 0) about the axis through (1, 0, 0)
+    T = pk.trexp(np.pi / 2 * pk.screw2tw([0, 0, 1], [1, 0, 0]))
+    np.testing.assert_allclose(pk.homtrans(T, [2, 0, 0]), [1, 1, 0], atol=1e-15, rtol=0)
+    P = pk.screw2tw([0, 3, 0], pitch=np.inf)
+    np.testing.assert_array_equal(P, [0, 1, 0, 0, 0, 0])
+    assert pk.tw2screw(3.0 * P)[:2] == (3.0, np.inf)
+    np.testing.assert_array_equal(pk.tw2screw(P)[2], [0, 0, 0])
+
+
+def test_screw_twists_broadcast_and_round_trip(rng):
+    a, q, h = rng.normal(size=(4, 1, 3)), rng.normal(size=(5, 3)), rng.uniform(-2, 2, (5,))
+    S = pk.screw2tw(a, q, h)
+    assert S.shape == (4, 5, 6)
+    theta, pitch, pole = pk.tw2screw(2.5 * S)
+    np.testing.assert_allclose(theta, 2.5, atol=4e-15, rtol=0)
+    np.testing.assert_allclose(pitch, np.broadcast_to(h, (4, 5)), atol=2e-15, rtol=0)
+    n = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    foot = q - np.sum(q * n, axis=-1, keepdims=True) * n
+    np.testing.assert_allclose(pole, foot, atol=1e-14, rtol=0)
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        (([0, 0, 0], [1, 0, 0]), "a: expected a non-zero direction"),
+        (([0, 0, 1], [1, 0, 0], np.nan), "pitch: expected a number or \\+inf"),
+        (([0, 0, 1], [1, 0, 0], -np.inf), "pitch: expected a number or \\+inf"),
+        (([[0, 0, 1]] * 2, [[1, 0, 0]] * 3), "a and q: batch shapes"),
+    ],
+)
+def test_screw2tw_errors(args, match):
+    with pytest.raises(ValueError, match=match):
+        pk.screw2tw(*args)

@@ -9,7 +9,7 @@ from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.average import angdiff, angdist, qmean, trmean
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.interp import qslerp, trinterp
-from .core.lie import tr2adjoint, trexp, trjacl, trjacr, trlog
+from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.quaternions import (
     q2r,
     q2tr,
@@ -87,6 +87,7 @@ __all__ = [
     "rpy2r",
     "rpy2tr",
     "rt2tr",
+    "screw2tw",
     "skew",
     "skewa",
     "t2r",
@@ -109,6 +110,7 @@ __all__ = [
     "troty",
     "trotz",
     "trprint",
+    "tw2screw",
     "vex",
     "vexa",
     "xyzw2q",

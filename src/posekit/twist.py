@@ -40,24 +40,11 @@ from ._checks import (
     raise_where,
 )
 from ._pose import Batched, owned_copy
-from .core.lie import tr2adjoint, trexp, trjacl, trjacr, trlog
+from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.rotations import default_atol, skewa, vexa
 from .se3 import SE3
 
 __all__ = ["Twist3"]
-
-
-def _norm(a: FloatArray) -> Any:
-    """``|a|`` along the last axis of a ``(..., 3)`` array, without overflow or underflow."""
-    return np.hypot(np.hypot(a[..., 0], a[..., 1]), a[..., 2])
-
-
-def _direction(a: object, name: str) -> FloatArray:
-    """Unit vectors along the non-zero vectors ``a``, shape ``(..., 3)``."""
-    d = as_shaped(a, name, (3,))
-    n = _norm(d)
-    raise_where(n == 0.0, f"{name}: expected a non-zero direction, got a zero vector")
-    return d / n[..., None]
 
 
 def _joined(v: FloatArray, w: FloatArray, names: tuple[str, str]) -> FloatArray:
@@ -191,12 +178,8 @@ class Twist3(Batched):
         >>> tw.exp(2.0).isclose(SE3.Trans(0, 0, 1) * SE3.Rz(2.0))
         True
         """
-        w = _direction(a, "a")
-        p = as_shaped(q, "q", (3,))
-        h = as_real(pitch, "pitch")
-        batch = broadcast_shapes(w.shape[:-1], p.shape[:-1], ("a", "q"))
-        broadcast_shapes(h.shape, batch, ("pitch", "a and q"))
-        return cls._wrap(_joined(np.cross(p, w) + h[..., None] * w, w, ("q", "a")))
+        as_real(pitch, "pitch")  # finite here: a prismatic twist is UnitPrismatic
+        return cls._wrap(screw2tw(a, q, pitch))
 
     @classmethod
     def UnitPrismatic(cls, a: object) -> Twist3:
@@ -222,8 +205,7 @@ class Twist3(Batched):
         >>> Twist3.UnitPrismatic([0, 2, 0]).exp(3.0) == SE3.Trans(0, 3, 0)
         True
         """
-        v = _direction(a, "a")
-        return cls._wrap(_joined(v, np.zeros_like(v), ("a", "a")))
+        return cls._wrap(screw2tw(a, pitch=np.inf))
 
     # -- parts and screw parameters -------------------------------------------------------
 
@@ -245,23 +227,17 @@ class Twist3(Batched):
     @property
     def theta(self) -> Any:
         """The magnitudes: ``|ω|``, or ``|v|`` where ω = 0; shape ``(...)``."""
-        nw = _norm(self.w)
-        return np.where(nw > 0.0, nw, _norm(self.v))[()]
+        return tw2screw(self._data)[0]
 
     @property
     def pitch(self) -> Any:
         """The pitches ``ω·v / |ω|²``, infinite where ω = 0 (a translation); shape ``(...)``."""
-        nw = _norm(self.w)
-        safe = np.where(nw > 0.0, nw, 1.0)
-        h = np.einsum("...i,...i->...", self.w / safe[..., None], self.v) / safe
-        return np.where(nw > 0.0, h, np.inf)[()]
+        return tw2screw(self._data)[1]
 
     @property
     def pole(self) -> FloatArray:
         """The points ``ω × v / |ω|²`` of the axes nearest the origin (0 where ω = 0), (..., 3)."""
-        nw = _norm(self.w)[..., None]
-        safe = np.where(nw > 0.0, nw, 1.0)
-        return np.where(nw > 0.0, np.cross(self.w / safe, self.v) / safe, 0.0)
+        return tw2screw(self._data)[2]
 
     def unit(self) -> Twist3:
         """The unit twists ``S / θ`` (:attr:`theta`), so that ``S = θ unit(S)``.

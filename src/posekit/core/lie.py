@@ -33,14 +33,14 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, as_shaped, raise_where
+from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
 from ._ops import ArrayOps, Ops, ScalarOps, assemble, blockwise, single_vector, stack_last
 from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import shepperd
 from .rotations import hom_entries, skew, skewa
 
-__all__ = ["tr2adjoint", "trexp", "trjacl", "trjacr", "trlog"]
+__all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 
 #: Below this angle the coefficients are summed from their Taylor series in θ², whose
 #: truncation error there is below 1e-20; above it the closed forms lose at most
@@ -371,3 +371,93 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     True
     """
     return _jac(x, False, inv)
+
+
+def _vnorm(a: FloatArray) -> Any:
+    """``|a|`` along the last axis of ``(..., 3)``, without overflow or underflow."""
+    return np.hypot(np.hypot(a[..., 0], a[..., 1]), a[..., 2])
+
+
+def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> FloatArray:
+    """The unit twist ``(v, ω)`` of a screw: axis direction a through the point q.
+
+    ``ω = â``, ``v = q × â + h â`` for the pitch h; an infinite pitch is a pure
+    translation along the axis, ``(â, 0)``. The batch shapes of a, q and pitch broadcast.
+
+    Parameters
+    ----------
+    a : array_like, shape (..., 3)
+        Axis direction, any non-zero length.
+    q : array_like, shape (..., 3)
+        A point on the axis.
+    pitch : float or array_like, shape (...)
+        Translation per radian of rotation; ``np.inf`` for a prismatic joint.
+
+    Returns
+    -------
+    ndarray, shape (..., 6)
+
+    Raises
+    ------
+    ValueError
+        For a zero direction, or batch shapes that do not broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> pk.screw2tw([0, 0, 1], [1, 0, 0])  # revolute about z through (1, 0, 0)
+    array([ 0., -1.,  0.,  0.,  0.,  1.])
+    >>> pk.screw2tw([0, 0, 2], pitch=np.inf)  # prismatic along z
+    array([0., 0., 1., 0., 0., 0.])
+    """
+    d = as_shaped(a, "a", (3,))
+    n = _vnorm(d)
+    raise_where(n == 0.0, "a: expected a non-zero direction, got a zero vector")
+    w = d / n[..., None]
+    p = as_shaped(q, "q", (3,))
+    h = as_real(pitch, "pitch", finite=False)
+    raise_where(np.isnan(h) | (h == -np.inf), "pitch: expected a number or +inf")
+    batch = broadcast_shapes(w.shape[:-1], p.shape[:-1], ("a", "q"))
+    batch = broadcast_shapes(h.shape, batch, ("pitch", "a and q"))
+    prismatic = np.isinf(h)[..., None]
+    out = np.empty((*batch, 6), dtype=np.result_type(w, p))
+    helical = np.cross(p, w) + np.where(prismatic, 0.0, h[..., None]) * w
+    out[..., :3] = np.where(prismatic, w, helical)
+    out[..., 3:] = np.where(prismatic, 0.0, w)
+    return out
+
+
+def tw2screw(S: object) -> tuple[Any, Any, FloatArray]:
+    """Screw parameters of twists ``(v, ω)``: magnitude, pitch and pole.
+
+    ``θ = |ω|`` (``|v|`` for a pure translation), pitch ``h = ω·v / |ω|²`` (infinite for a
+    pure translation) and pole ``ω × v / |ω|²``, the point of the axis nearest the origin
+    (the origin for a pure translation).
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 6)
+
+    Returns
+    -------
+    theta : float or ndarray, shape (...)
+    pitch : float or ndarray, shape (...)
+    pole : ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> theta, pitch, pole = pk.tw2screw(pk.screw2tw([0, 0, 1], [1, 0, 0], pitch=0.5))
+    >>> float(theta), float(pitch), pole + 0.0
+    (1.0, 0.5, array([1., 0., 0.]))
+    """
+    x = as_shaped(S, "S", (6,))
+    v, w = x[..., :3], x[..., 3:]
+    nw = _vnorm(w)
+    rot = nw > 0.0
+    safe = np.where(rot, nw, 1.0)
+    u = w / safe[..., None]
+    theta = np.where(rot, nw, _vnorm(v))
+    pitch = np.where(rot, np.einsum("...i,...i->...", u, v) / safe, np.inf)
+    pole = np.where(rot[..., None], np.cross(u, v) / safe[..., None], 0.0)
+    return theta[()], pitch[()], pole
