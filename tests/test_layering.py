@@ -31,7 +31,18 @@ CORE = [
     "core.random",
     "core.average",
 ]
-ORDER = ["_checks", "core", *CORE, "printing", "_pose", "quaternion", "so3", "se3", "twist"]
+ORDER = [
+    "_checks",
+    "core",
+    *CORE,
+    "printing",
+    "_pose",
+    "_rotations",
+    "quaternion",
+    "so3",
+    "se3",
+    "twist",
+]
 TOP = {"plot": 100, "cli": 101, "__main__": 102, "__init__": 103}
 THIRD_PARTY_OK = {"numpy", "__future__", "typing", "collections", "math", "functools", "operator"}
 

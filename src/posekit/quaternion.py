@@ -24,16 +24,18 @@ import numpy as np
 
 from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe, finite_scalar
 from ._pose import (
-    NUMBERS,
-    POINTS,
     Batched,
-    Rotations,
     check_rotations,
     first_bad,
-    interp_ends,
-    operand_error,
     owned_copy,
     scipy_rotation,
+)
+from ._rotations import (
+    NUMBERS,
+    POINTS,
+    Rotations,
+    interp_ends,
+    operand_error,
 )
 from .core.average import angdist, qmean
 from .core.interp import qslerp

@@ -27,14 +27,16 @@ import numpy as np
 
 from ._checks import FloatArray, _shape_str, as_shaped, describe
 from ._pose import (
-    POINTS,
     Batched,
-    Rotations,
     check_rotations,
-    interp_ends,
-    operand_error,
     owned_copy,
     scipy_rotation,
+)
+from ._rotations import (
+    POINTS,
+    Rotations,
+    interp_ends,
+    operand_error,
 )
 from .core.average import angdist, trmean
 from .core.interp import trinterp
