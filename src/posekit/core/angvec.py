@@ -52,9 +52,9 @@ def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
 
 
 def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
-    f = unit_factor(unit)
-    e = single_vector(v, 3)
-    if type(theta) in FAST_SCALARS and e is not None:
+    f = 1.0 if unit == "rad" else unit_factor(unit)
+    e = single_vector(v, 3) if type(theta) in FAST_SCALARS else None
+    if e is not None:
         t = float(theta) * f  # type: ignore[arg-type]
         if math.isfinite(t):
             e, n2, _ = scaled(e, None)
@@ -65,7 +65,7 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
             n = math.sqrt(n2)
             sh = math.sin(0.5 * t)
             r = rodrigues(math.sin(t), 2.0 * sh * sh, e[0] / n, e[1] / n, e[2] / n)
-            return matrix_out(r, None, np.float64, hom)
+            return matrix_out(r, None, np.float64, True) if hom else np.array(r).reshape(3, 3)
     ta = as_real(theta, "theta") * f
     va = as_shaped(v, "v", (3,))
     try:

@@ -250,6 +250,22 @@ def matrix_out(
 # -- ZYZ Euler angles ------------------------------------------------------------------
 
 
+def three_floats(args: tuple[object, ...]) -> bool:
+    """Whether ``args`` are three finite Python (or NumPy float64) numbers."""
+    if len(args) != 3:
+        return False
+    a, b, c = args
+    t = FAST_SCALARS
+    return type(a) in t and type(b) in t and type(c) in t and math.isfinite(a + b + c)  # type: ignore[operator]
+
+
+def _single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
+    """A canonical sequence's 3x3 matrix at three Python-float angles."""
+    cos, sin = math.cos, math.sin
+    e = entries_of(cos(a), sin(a), cos(b), sin(b), cos(c), sin(c))
+    return np.array(e).reshape(3, 3)
+
+
 def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
     a, b, c, batch, dtype, xp = angles_in(args, unit, ("phi", "theta", "psi"))
     return matrix_out(ZYZ.matrix(a, b, c, xp), batch, dtype, hom)
@@ -275,6 +291,8 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     >>> bool(np.allclose(R, pk.rotz(0.1) @ pk.roty(0.2) @ pk.rotz(0.3), atol=1e-15))
     True
     """
+    if unit == "rad" and three_floats(angles):
+        return _single_matrix(_zyz_entries, *angles)
     return _eul(angles, unit, False)
 
 

@@ -20,7 +20,9 @@ from ._ops import ScalarOps, blockwise, single_entries
 from .euler import (
     _TOL64,
     XYZ,
+    _single_matrix,
     _xyz_angles,
+    _xyz_entries,
     angles_in,
     angles_out,
     lock_tol,
@@ -28,6 +30,7 @@ from .euler import (
     order_choice,
     plan,
     rotation_in,
+    three_floats,
 )
 
 __all__ = ["rpy2r", "rpy2tr", "tr2rpy"]
@@ -66,6 +69,8 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     >>> bool(np.allclose(R, pk.rotz(0.3) @ pk.roty(0.2) @ pk.rotx(0.1), atol=1e-15))
     True
     """
+    if order == "xyz" and unit == "rad" and three_floats(angles):
+        return _single_matrix(_xyz_entries, *angles)
     return _rpy(angles, order, unit, False)
 
 
