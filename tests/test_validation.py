@@ -402,3 +402,22 @@ def test_bad_atol(atol):
 def test_trnorm_rank():
     with pytest.raises(ValueError, match=r"^R: a matrix has rank below 2"):
         pk.trnorm(np.outer([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]))
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: pk.rotx(10**400), "theta"),
+        (lambda: pk.trotz(10**400, unit="deg"), "theta"),
+        (lambda: pk.eul2r(10**400, 0, 0), "phi"),
+        (lambda: pk.rpy2r(0, 10**400, 0), "pitch"),
+        (lambda: pk.transl(10**400, 0, 0), "x"),
+        (lambda: pk.angvec2r(10**400, [1, 0, 0]), "theta"),
+        (lambda: pk.trinterp(np.eye(4), 10**400), "s"),
+    ],
+)
+def test_integers_beyond_float_range_are_a_value_error(call, name):
+    with pytest.raises(
+        ValueError, match=rf"{name}: expected (a )?finite number.*integer too large"
+    ):
+        call()

@@ -58,6 +58,8 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
             a = a.astype(np.float64)
     elif kind in "iu":
         a = a.astype(np.float64)
+    elif kind == "O" and a.size and all(type(e) is int for e in a.flat):
+        raise ValueError(f"{name}: expected finite numbers, got an integer too large for a float")
     else:
         what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes"}.get(
             kind, f"{describe(x)} of dtype {a.dtype}"

@@ -55,7 +55,10 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     f = 1.0 if unit == "rad" else unit_factor(unit)
     e = single_vector(v, 3) if type(theta) in FAST_SCALARS else None
     if e is not None:
-        t = float(theta) * f  # type: ignore[arg-type]
+        try:
+            t = float(theta) * f  # type: ignore[arg-type]
+        except OverflowError:
+            t = math.inf
         if math.isfinite(t):
             e, n2, _ = scaled(e, None)
             if n2 == 0.0:

@@ -194,9 +194,12 @@ def angles_in(
     else:
         fast = False
     if fast:
-        if f != 1.0:
-            a, b, c = a * f, b * f, c * f  # type: ignore[operator]
-        if math.isfinite(a + b + c):  # type: ignore[operator]
+        try:
+            a, b, c = float(a) * f, float(b) * f, float(c) * f  # type: ignore[arg-type]
+            fast = math.isfinite(a + b + c)
+        except OverflowError:  # an int beyond float range: the validated path says so
+            fast = False
+        if fast:
             return a, b, c, None, np.float64, ScalarOps
     x, y, z = three(args, names)
     if f != 1.0:
@@ -256,7 +259,12 @@ def three_floats(args: tuple[object, ...]) -> bool:
         return False
     a, b, c = args
     t = FAST_SCALARS
-    return type(a) in t and type(b) in t and type(c) in t and math.isfinite(a + b + c)  # type: ignore[operator]
+    if not (type(a) in t and type(b) in t and type(c) in t):
+        return False
+    try:
+        return math.isfinite(float(a) + float(b) + float(c))  # type: ignore[arg-type]
+    except OverflowError:
+        return False
 
 
 def _single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:

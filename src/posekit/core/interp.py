@@ -157,7 +157,10 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     if type(s if s is not None else T1) in FAST_SCALARS:
         one = s is None
         e1, e0 = _flat(T0 if one else T1), None if one else _flat(T0)
-        frac = float(s if not one else T1)  # type: ignore[arg-type]
+        try:
+            frac = float(s if not one else T1)  # type: ignore[arg-type]
+        except OverflowError:
+            frac = math.inf
         if (
             e1 is not None
             and (one or (e0 is not None and len(e0) == len(e1)))

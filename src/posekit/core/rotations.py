@@ -54,9 +54,13 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     """Rotation about a coordinate axis, 3x3 or (``hom``) 4x4, over a batch of angles."""
     f = unit_factor(unit)
     if type(theta) in FAST_SCALARS:
-        t = theta * f  # type: ignore[operator]
+        try:
+            t = float(theta) * f  # type: ignore[arg-type]
+        except OverflowError:
+            t = math.inf
         if not math.isfinite(t):
-            raise ValueError(f"theta: expected a finite number, got {theta}")
+            what = "an integer too large for a float" if type(theta) is int else theta
+            raise ValueError(f"theta: expected a finite number, got {what}")
         e = ELEMENTARY[axis](math.cos(t), math.sin(t))
         batch = None
         dtype: Any = np.float64

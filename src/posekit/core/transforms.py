@@ -129,10 +129,12 @@ def transl(*args: object) -> FloatArray:
     (array([1., 2., 3.]), array([1., 2., 3.]))
     """
     if len(args) == 3 and all(type(a) in FAST_SCALARS for a in args):
-        t: tuple[Any, ...] = tuple(float(a) for a in args)  # type: ignore[arg-type]
-        if not math.isfinite(sum(t)):
-            three(args, ("x", "y", "z"))  # raises, naming the argument
-        return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
+        try:
+            t: tuple[Any, ...] = tuple(float(a) for a in args)  # type: ignore[arg-type]
+        except OverflowError:
+            t = (math.inf,)
+        if math.isfinite(sum(t)):
+            return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
     if len(args) == 1:
         a = as_real(args[0], "t")
         if a.ndim >= 2 and a.shape[-2:] == (4, 4):
