@@ -32,6 +32,14 @@ def describe(x: object) -> str:
     return type(x).__name__
 
 
+def _all_finite(a: FloatArray) -> bool:
+    """Whether every entry is finite: a Python sum for a small array (a NaN or infinity
+    makes it non-finite; an overflow to infinity falls through to the exact check)."""
+    if a.size <= 16 and math.isfinite(sum(a.ravel().tolist())):
+        return True
+    return bool(np.isfinite(a).all())
+
+
 def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
 
@@ -65,11 +73,7 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
             kind, f"{describe(x)} of dtype {a.dtype}"
         )
         raise TypeError(f"{name}: expected real numbers, got {what}")
-    if (
-        finite
-        and not (math.isfinite(sum(a.ravel().tolist())) if a.size <= 16 else False)
-        and not np.isfinite(a).all()
-    ):
+    if finite and not _all_finite(a):
         bad = np.argwhere(~np.isfinite(a))
         where = "" if a.ndim == 0 else f" at index {tuple(int(i) for i in bad[0])}"
         raise ValueError(f"{name}: expected finite numbers, got NaN or infinity{where}")
