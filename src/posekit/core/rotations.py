@@ -98,6 +98,8 @@ def rotx(theta: object, unit: str = "rad") -> FloatArray:
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
+    if type(theta) is float and unit == "rad" and math.isfinite(theta):
+        return np.array(_rx(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("x", theta, unit, False)
 
 
@@ -124,6 +126,8 @@ def roty(theta: object, unit: str = "rad") -> FloatArray:
     >>> pk.roty([0.0, 0.5]).shape
     (2, 3, 3)
     """
+    if type(theta) is float and unit == "rad" and math.isfinite(theta):
+        return np.array(_ry(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("y", theta, unit, False)
 
 
@@ -150,6 +154,8 @@ def rotz(theta: object, unit: str = "rad") -> FloatArray:
     >>> pk.rotz(30, unit="deg")[0]
     array([ 0.8660254, -0.5      ,  0.       ])
     """
+    if type(theta) is float and unit == "rad" and math.isfinite(theta):
+        return np.array(_rz(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("z", theta, unit, False)
 
 
