@@ -89,3 +89,21 @@ def test_an_error_in_a_late_block_names_the_right_index(data: dict[str, np.ndarr
     R[BLOCK + 7, 1, 2] = np.nan
     with pytest.raises(ValueError, match=rf"at index \({BLOCK + 7}, 1, 2\)"):
         pk.tr2eul(R)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_long_batches_are_evaluated_in_blocks(name: str, data: dict[str, np.ndarray]) -> None:
+    """Peak temporaries stay far below the output's size, which only blocks achieve."""
+    import tracemalloc
+
+    f, keys, kwargs = CASES[name]
+    reps = 16 * BLOCK // N + 1  # a block is then at most 1/16 of the batch
+    args = [np.concatenate([data[k]] * reps) for k in keys]
+    tracemalloc.start()
+    try:
+        out = f(*args, **kwargs)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    size = sum(o.nbytes for o in (out if isinstance(out, tuple) else (out,)))
+    assert peak - size < 0.5 * size

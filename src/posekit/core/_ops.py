@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from .._checks import FAST_SCALARS, FloatArray
+from .._checks import FAST_SCALARS, FloatArray, raise_where
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -200,6 +200,25 @@ def scaled(c: Sequence[Any], batch: tuple[int, ...] | None) -> tuple[list[Any], 
 
 
 _F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def unit_rows(v: FloatArray, name: str, noun: str = "vector") -> list[Any]:
+    """The components of ``v / |v|`` for vectors ``(..., 3)``, scale-safe (:func:`scaled`).
+
+    Raises ``ValueError`` naming ``name`` (a non-zero ``noun`` expected) for a zero vector,
+    with its batch index.
+    """
+    c, n2, _ = scaled([v[..., k] for k in range(3)], v.shape[:-1])
+    raise_where(n2 == 0.0, f"{name}: expected a non-zero {noun}, got a zero vector")
+    n = np.sqrt(n2)
+    return [x / n for x in c]
+
+
+def row_norms(v: FloatArray) -> Any:
+    """``|v|`` for vectors ``(..., 3)``, scale-safe (:func:`scaled`), shape ``(...)``."""
+    _, n2, m = scaled([v[..., k] for k in range(3)], v.shape[:-1])
+    return m * np.sqrt(n2)
+
 
 #: Batches longer than this are evaluated in blocks of ``BLOCK`` poses, so that each
 #: formula's temporaries stay in cache and the peak memory stays near the output's size.

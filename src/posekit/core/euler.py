@@ -144,10 +144,12 @@ class _Plan:
 
 @cache
 def plan(seq: str) -> tuple[_Plan, bool]:
-    """The plan of a sequence string and whether its angle order is reversed (extrinsic)."""
+    """The plan of a sequence string and whether its angle order is reversed (extrinsic).
+
+    ``seq`` is a string (:func:`checked_plan` says so for anything else).
+    """
     ok = (
-        isinstance(seq, str)
-        and len(seq) == 3
+        len(seq) == 3
         and (seq.isupper() or seq.islower())
         and all(ch in "xyz" for ch in seq.lower())
         and seq[0] != seq[1]

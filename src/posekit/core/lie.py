@@ -34,7 +34,17 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
-from ._ops import ArrayOps, Ops, ScalarOps, assemble, blockwise, single_vector, stack_last
+from ._ops import (
+    ArrayOps,
+    Ops,
+    ScalarOps,
+    assemble,
+    blockwise,
+    row_norms,
+    single_vector,
+    stack_last,
+    unit_rows,
+)
 from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import shepperd
@@ -373,11 +383,6 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, False, inv)
 
 
-def _vnorm(a: FloatArray) -> Any:
-    """``|a|`` along the last axis of ``(..., 3)``, without overflow or underflow."""
-    return np.hypot(np.hypot(a[..., 0], a[..., 1]), a[..., 2])
-
-
 def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> FloatArray:
     """The unit twist ``(v, ω)`` of a screw: axis direction a through the point q.
 
@@ -410,10 +415,7 @@ def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Flo
     >>> pk.screw2tw([0, 0, 2], pitch=np.inf)  # prismatic along z
     array([0., 0., 1., 0., 0., 0.])
     """
-    d = as_shaped(a, "a", (3,))
-    n = _vnorm(d)
-    raise_where(n == 0.0, "a: expected a non-zero direction, got a zero vector")
-    w = d / n[..., None]
+    w = np.stack(unit_rows(as_shaped(a, "a", (3,)), "a", "direction"), axis=-1)
     p = as_shaped(q, "q", (3,))
     h = as_real(pitch, "pitch", finite=False)
     raise_where(np.isnan(h) | (h == -np.inf), "pitch: expected a number or +inf")
@@ -453,11 +455,11 @@ def tw2screw(S: object) -> tuple[Any, Any, FloatArray]:
     """
     x = as_shaped(S, "S", (6,))
     v, w = x[..., :3], x[..., 3:]
-    nw = _vnorm(w)
+    nw = row_norms(w)
     rot = nw > 0.0
     safe = np.where(rot, nw, 1.0)
     u = w / safe[..., None]
-    theta = np.where(rot, nw, _vnorm(v))
+    theta = np.where(rot, nw, row_norms(v))
     pitch = np.where(rot, np.einsum("...i,...i->...", u, v) / safe, np.inf)
     pole = np.where(rot[..., None], np.cross(u, v) / safe[..., None], 0.0)
     return theta[()], pitch[()], pole

@@ -52,28 +52,31 @@ def hom_entries(r: tuple[Any, ...] | list[Any], t: tuple[Any, ...]) -> tuple[Any
 
 def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     """Rotation about a coordinate axis, 3x3 or (``hom``) 4x4, over a batch of angles."""
-    f = unit_factor(unit)
-    if type(theta) in FAST_SCALARS:
-        try:
-            t = float(theta) * f  # type: ignore[arg-type]
-        except OverflowError:
-            t = math.inf
-        if not math.isfinite(t):
-            what = "an integer too large for a float" if type(theta) is int else theta
-            raise ValueError(f"theta: expected a finite number, got {what}")
-        e = ELEMENTARY[axis](math.cos(t), math.sin(t))
-        batch = None
-        dtype: Any = np.float64
-    else:
-        ta = as_real(theta, "theta") * f
-        e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
-        batch, dtype = ta.shape, ta.dtype
+    if type(theta) not in FAST_SCALARS:
+        return _elementary_batch(axis, theta, unit, hom)
+    f = 1.0 if unit == "rad" else unit_factor(unit)
+    try:
+        t = float(theta) * f  # type: ignore[arg-type]
+    except OverflowError:
+        t = math.inf
+    if not math.isfinite(t):
+        what = "an integer too large for a float" if type(theta) is int else theta
+        raise ValueError(f"theta: expected a finite number, got {what}")
+    e = ELEMENTARY[axis](math.cos(t), math.sin(t))
     if hom:
-        return assemble(hom_entries(e, (0.0, 0.0, 0.0)), batch, 4, dtype)
-    return assemble(e, batch, 3, dtype)
+        return assemble(hom_entries(e, (0.0, 0.0, 0.0)), None, 4, np.float64)
+    return np.array(e).reshape(3, 3)
 
 
-@blockwise((0,))
+@blockwise((None, 0, None, None))
+def _elementary_batch(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
+    ta = as_real(theta, "theta") * unit_factor(unit)
+    e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
+    if hom:
+        return assemble(hom_entries(e, (0.0, 0.0, 0.0)), ta.shape, 4, ta.dtype)
+    return assemble(e, ta.shape, 3, ta.dtype)
+
+
 def rotx(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the x-axis.
 
@@ -98,12 +101,9 @@ def rotx(theta: object, unit: str = "rad") -> FloatArray:
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
-    if type(theta) is float and unit == "rad" and math.isfinite(theta):
-        return np.array(_rx(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("x", theta, unit, False)
 
 
-@blockwise((0,))
 def roty(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the y-axis.
 
@@ -126,12 +126,9 @@ def roty(theta: object, unit: str = "rad") -> FloatArray:
     >>> pk.roty([0.0, 0.5]).shape
     (2, 3, 3)
     """
-    if type(theta) is float and unit == "rad" and math.isfinite(theta):
-        return np.array(_ry(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("y", theta, unit, False)
 
 
-@blockwise((0,))
 def rotz(theta: object, unit: str = "rad") -> FloatArray:
     """Rotation about the z-axis.
 
@@ -154,8 +151,6 @@ def rotz(theta: object, unit: str = "rad") -> FloatArray:
     >>> pk.rotz(30, unit="deg")[0]
     array([ 0.8660254, -0.5      ,  0.       ])
     """
-    if type(theta) is float and unit == "rad" and math.isfinite(theta):
-        return np.array(_rz(math.cos(theta), math.sin(theta))).reshape(3, 3)
     return elementary("z", theta, unit, False)
 
 

@@ -38,7 +38,6 @@ __all__ = [
 ]
 
 
-@blockwise((0,))
 def trotx(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the x-axis: ``[[Rx(θ), 0], [0, 1]]``.
 
@@ -60,7 +59,6 @@ def trotx(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("x", theta, unit, True)
 
 
-@blockwise((0,))
 def troty(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the y-axis: ``[[Ry(θ), 0], [0, 1]]``.
 
@@ -82,7 +80,6 @@ def troty(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("y", theta, unit, True)
 
 
-@blockwise((0,))
 def trotz(theta: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform of a rotation about the z-axis: ``[[Rz(θ), 0], [0, 1]]``.
 

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import blockwise, scaled
+from ._ops import blockwise, unit_rows
 from .euler import matrix_out
 
 __all__ = ["oa2r", "oa2tr"]
@@ -31,18 +31,11 @@ def _cross(u: Any, v: Any) -> tuple[Any, Any, Any]:
     return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
 
 
-def _unit(v: FloatArray, name: str) -> list[Any]:
-    c, n2, _ = scaled([v[..., k] for k in range(3)], v.shape[:-1])
-    raise_where(n2 == 0.0, f"{name}: expected a non-zero vector, got a zero vector")
-    n = np.sqrt(n2)
-    return [x / n for x in c]
-
-
 def _oa(o: object, a: object, hom: bool) -> FloatArray:
     ov = as_shaped(o, "o", (3,))
     av = as_shaped(a, "a", (3,))
     batch = broadcast_shapes(ov.shape[:-1], av.shape[:-1], ("o", "a"))
-    ou, ah = _unit(ov, "o"), _unit(av, "a")
+    ou, ah = unit_rows(ov, "o"), unit_rows(av, "a")
     n = _cross(ou, ah)
     d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]  # rounding; removed for orthogonality
     n = (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
