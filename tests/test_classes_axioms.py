@@ -298,5 +298,5 @@ def test_str_prints_one_line_per_pose_of_a_batch(
     lines = text.split("\n")
     assert len(lines) == int(np.prod(shape))
     for i, line in zip(np.ndindex(shape), lines, strict=True):
-        one = pk.trprint(a[i].A) if cls in (SO3, SE3) else str(a[i])
+        one = pk.trprint(a[i].A, file=None) if cls in (SO3, SE3) else str(a[i])
         assert line == f"[{', '.join(map(str, i))}]: {one}"

@@ -138,7 +138,7 @@ def test_repr_and_str_of_a_single_pose() -> None:
 def test_str_of_a_batch_is_trprint_per_pose() -> None:
     T = SE3.Trans([[1, 2, 3], [4, 5, 6]]) * SE3.Rz(np.pi / 2)
     assert str(T) == "\n".join(
-        f"[{i}]: {line}" for i, line in enumerate(pk.trprint(T.A).split("\n"))
+        f"[{i}]: {line}" for i, line in enumerate(pk.trprint(T.A, file=None).split("\n"))
     )
     with np.printoptions(threshold=4, edgeitems=2):
         lines = str(SE3.Tx(np.arange(10.0))).split("\n")

@@ -44,7 +44,16 @@ ORDER = [
     "twist",
 ]
 TOP = {"plot": 100, "cli": 101, "__main__": 102, "__init__": 103}
-THIRD_PARTY_OK = {"numpy", "__future__", "typing", "collections", "math", "functools", "operator"}
+THIRD_PARTY_OK = {
+    "numpy",
+    "__future__",
+    "typing",
+    "collections",
+    "math",
+    "functools",
+    "operator",
+    "sys",
+}
 
 
 def rank(module: str) -> int:

@@ -409,3 +409,8 @@ def test_importing_the_plot_and_cli_modules_does_not_import_matplotlib() -> None
     code = "import sys, posekit, posekit.plot, posekit.cli; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_trplot_and_tranimate_at_the_top_level() -> None:
+    assert pk.trplot is trplot
+    assert pk.tranimate is tranimate

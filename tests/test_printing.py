@@ -6,6 +6,7 @@ posekit (closed forms from ``strategies``), so a wrong convention in the printed
 
 from __future__ import annotations
 
+import io
 import math
 import re
 
@@ -74,7 +75,7 @@ def parse(line: str, orient: str) -> tuple[np.ndarray | None, np.ndarray]:
 
 def test_reference_rpy_deg() -> None:
     T = pk.transl(1, 2, 3) @ pk.rpy2tr(10, 20, 30, unit="deg")
-    assert pk.trprint(T, unit="deg") == "t = (1, 2, 3); rpy/xyz = (10, 20, 30) deg"
+    assert pk.trprint(T, unit="deg", file=None) == "t = (1, 2, 3); rpy/xyz = (10, 20, 30) deg"
 
 
 @pytest.mark.parametrize(
@@ -116,14 +117,14 @@ def test_reference_rpy_deg() -> None:
     ],
 )
 def test_reference_texts(T: object, kwargs: dict[str, str], text: str) -> None:
-    assert pk.trprint(T, **kwargs) == text
+    assert pk.trprint(T, **kwargs, file=None) == text
 
 
 def test_no_negative_zero() -> None:
     T = pk.transl(-0.0, 0.0, -0.0) @ pk.r2t(pk.rotx(-0.0))
     for orient in ORIENTS:
-        assert "-0" not in pk.trprint(T, orient=orient), orient
-        assert "-0" not in pk.trprint(T, orient=orient, fmt="{:.3f}"), orient
+        assert "-0" not in pk.trprint(T, orient=orient, file=None), orient
+        assert "-0" not in pk.trprint(T, orient=orient, fmt="{:.3f}", file=None), orient
 
 
 # -- parse back ----------------------------------------------------------------------------
@@ -136,11 +137,13 @@ def test_full_precision_parses_back_to_the_pose(
 ) -> None:
     T = random_transforms(rng, 20)
     for k in range(20):
-        t, R = parse(pk.trprint(T[k], orient=orient, unit=unit, fmt=FULL), orient)
+        t, R = parse(pk.trprint(T[k], orient=orient, unit=unit, fmt=FULL, file=None), orient)
         assert t is not None
         np.testing.assert_array_equal(t, T[k, :3, 3])
         np.testing.assert_allclose(R, T[k, :3, :3], rtol=0, atol=4e-15)
-        t3, R3 = parse(pk.trprint(T[k, :3, :3], orient=orient, unit=unit, fmt=FULL), orient)
+        t3, R3 = parse(
+            pk.trprint(T[k, :3, :3], orient=orient, unit=unit, fmt=FULL, file=None), orient
+        )
         assert t3 is None
         np.testing.assert_array_equal(R3, R)
 
@@ -152,8 +155,8 @@ def test_default_format_parses_back_within_its_precision(
     """Each default ``{:.4g}`` number is the exact value rounded to 4 significant digits."""
     T = random_transforms(rng, 20)
     for k in range(20):
-        short = pk.trprint(T[k], orient=orient)
-        full = pk.trprint(T[k], orient=orient, fmt=FULL)
+        short = pk.trprint(T[k], orient=orient, file=None)
+        full = pk.trprint(T[k], orient=orient, fmt=FULL, file=None)
         assert _nums(short) == [float(f"{x:.4g}") for x in _nums(full)]
         t, R = parse(short, orient)
         np.testing.assert_allclose(t, T[k, :3, 3], rtol=5e-4, atol=0)
@@ -163,7 +166,7 @@ def test_default_format_parses_back_within_its_precision(
 @given(transforms())
 def test_property_parses_back(T: np.ndarray) -> None:
     for orient in ORIENTS:
-        t, R = parse(pk.trprint(T, orient=orient, fmt=FULL), orient)
+        t, R = parse(pk.trprint(T, orient=orient, fmt=FULL, file=None), orient)
         np.testing.assert_array_equal(t, T[:3, 3])
         np.testing.assert_allclose(R, T[:3, :3], rtol=0, atol=4e-15)
 
@@ -175,8 +178,8 @@ def test_property_parses_back(T: np.ndarray) -> None:
 def test_units(orient: str, rng: np.random.Generator) -> None:
     T = random_transforms(rng, 10)
     for k in range(10):
-        rad = pk.trprint(T[k], orient=orient, unit="rad", fmt=FULL)
-        deg = pk.trprint(T[k], orient=orient, unit="deg", fmt=FULL)
+        rad = pk.trprint(T[k], orient=orient, unit="rad", fmt=FULL, file=None)
+        deg = pk.trprint(T[k], orient=orient, unit="deg", fmt=FULL, file=None)
         assert ("rad" in rad, "deg" in deg) == (orient != "quat", orient != "quat")
         r, d = np.array(_nums(rad)), np.array(_nums(deg))
         angles = {"rpy/xyz": slice(3, 6), "rpy/zyx": slice(3, 6), "eul": slice(3, 6)}.get(
@@ -192,28 +195,61 @@ def test_units(orient: str, rng: np.random.Generator) -> None:
 def test_4x4_is_translation_then_the_3x3_text(orient: str, rng: np.random.Generator) -> None:
     T = random_transforms(rng, 1)[0]
     t = ", ".join(f"{x:.4g}" for x in T[:3, 3])
-    assert pk.trprint(T, orient=orient) == f"t = ({t}); " + pk.trprint(T[:3, :3], orient=orient)
+    assert pk.trprint(T, orient=orient, file=None) == f"t = ({t}); " + pk.trprint(
+        T[:3, :3], orient=orient, file=None
+    )
 
 
 @pytest.mark.parametrize("orient", ORIENTS)
 def test_batch_gives_one_line_per_pose_in_c_order(orient: str, rng: np.random.Generator) -> None:
     T = random_transforms(rng, 6).reshape(2, 3, 4, 4)
-    lines = pk.trprint(T, orient=orient).split("\n")
+    lines = pk.trprint(T, orient=orient, file=None).split("\n")
     assert len(lines) == 6
-    expected = [pk.trprint(T[i, j], orient=orient) for i in range(2) for j in range(3)]
+    expected = [pk.trprint(T[i, j], orient=orient, file=None) for i in range(2) for j in range(3)]
     assert lines == expected
-    lines3 = pk.trprint(T[..., :3, :3], orient=orient, unit="deg").split("\n")
+    lines3 = pk.trprint(T[..., :3, :3], orient=orient, unit="deg", file=None).split("\n")
     assert lines3 == [
-        pk.trprint(T[i, j, :3, :3], orient=orient, unit="deg") for i in range(2) for j in range(3)
+        pk.trprint(T[i, j, :3, :3], orient=orient, unit="deg", file=None)
+        for i in range(2)
+        for j in range(3)
     ]
-    assert pk.trprint(T[:1, :1], orient=orient) == expected[0]
+    assert pk.trprint(T[:1, :1], orient=orient, file=None) == expected[0]
 
 
 def test_empty_batch_prints_nothing() -> None:
-    assert pk.trprint(np.zeros((0, 4, 4))) == ""
-    assert pk.trprint(np.zeros((0, 3, 3)), orient="quat") == ""
+    assert pk.trprint(np.zeros((0, 4, 4)), file=None) == ""
+    assert pk.trprint(np.zeros((0, 3, 3)), orient="quat", file=None) == ""
 
 
 def test_fmt_that_shows_no_number_is_refused() -> None:
     with pytest.raises(ValueError, match="fmt: expected a format string that shows the number"):
-        pk.trprint(np.eye(4), fmt="abc")
+        pk.trprint(np.eye(4), fmt="abc", file=None)
+
+
+def test_trprint_prints_to_standard_output_by_default(capsys: pytest.CaptureFixture[str]) -> None:
+    T = pk.transl(1, 2, 3)
+    assert pk.trprint(T) is None
+    assert capsys.readouterr().out == pk.trprint(T, file=None) + "\n"
+
+
+def test_trprint_writes_to_file_with_label() -> None:
+    buf = io.StringIO()
+    T = np.stack([pk.transl(1, 2, 3), pk.trotx(0.5)])
+    assert pk.trprint(T, label="T", file=buf) is None
+    lines = buf.getvalue().splitlines()
+    assert lines == ["T: " + line for line in pk.trprint(T, file=None).split("\n")]
+    assert pk.trprint(T[0], label="A", file=None).startswith("A: t = (1, 2, 3); ")
+
+
+def test_trprint_of_an_empty_batch_prints_nothing(capsys: pytest.CaptureFixture[str]) -> None:
+    pk.trprint(np.zeros((0, 4, 4)))
+    assert capsys.readouterr().out == ""
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({"label": 3}, "label: expected a string"), ({"file": "out.txt"}, "file: expected a file")],
+)
+def test_trprint_bad_label_or_file(kwargs: dict[str, object], match: str) -> None:
+    with pytest.raises(TypeError, match=match):
+        pk.trprint(np.eye(4), **kwargs)  # type: ignore[call-overload]

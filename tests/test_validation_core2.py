@@ -174,9 +174,9 @@ def test_matrix_wrong_shape(f: Callable[[object], object], R: object, got: str) 
 
 def test_trprint_wrong_shape() -> None:
     msg = "T: expected shape (..., 4, 4) or (..., 3, 3), got shape "
-    check(lambda: pk.trprint(np.eye(2)), ValueError, re.escape(msg + "(2, 2)"))
-    check(lambda: pk.trprint(np.ones(3)), ValueError, re.escape(msg + "(3,)"))
-    check(lambda: pk.trprint(np.ones((3, 4))), ValueError, re.escape(msg + "(3, 4)"))
+    check(lambda: pk.trprint(np.eye(2), file=None), ValueError, re.escape(msg + "(2, 2)"))
+    check(lambda: pk.trprint(np.ones(3), file=None), ValueError, re.escape(msg + "(3,)"))
+    check(lambda: pk.trprint(np.ones((3, 4)), file=None), ValueError, re.escape(msg + "(3, 4)"))
 
 
 # -- non-numeric, NaN and infinity ---------------------------------------------------------
@@ -210,7 +210,7 @@ def test_other_arguments_non_numeric() -> None:
     check(lambda: pk.angvec2r(True, [0, 0, 1]), TypeError, "^theta: " + real + "booleans")
     check(lambda: pk.oa2r("abc", [0, 0, 1]), TypeError, "^o: " + real + "strings")
     check(lambda: pk.oa2tr([0, 1, 0], [None, 0, 1]), TypeError, "^a: " + real)
-    check(lambda: pk.trprint("T"), TypeError, "^T: " + real + "strings")
+    check(lambda: pk.trprint("T", file=None), TypeError, "^T: " + real + "strings")
 
 
 FINITE = re.escape("expected finite numbers, got NaN or infinity")
@@ -237,7 +237,11 @@ def test_non_finite(bad: float) -> None:
     check(lambda: pk.oa2tr([0, 1, 0], [0, 0, bad]), ValueError, "^a: " + FINITE)
     T = np.eye(4)
     T[0, 3] = bad
-    check(lambda: pk.trprint(T), ValueError, "^T: " + FINITE + re.escape(" at index (0, 3)"))
+    check(
+        lambda: pk.trprint(T, file=None),
+        ValueError,
+        "^T: " + FINITE + re.escape(" at index (0, 3)"),
+    )
 
 
 # -- batches that do not broadcast ---------------------------------------------------------
@@ -278,7 +282,7 @@ def test_unknown_unit(unit: object) -> None:
     check(lambda: pk.angvec2r(1.0, [0, 0, 1], unit=unit), ValueError, expected)  # type: ignore[arg-type]
     check(lambda: pk.angvec2tr(1.0, [0, 0, 1], unit=unit), ValueError, expected)  # type: ignore[arg-type]
     check(lambda: pk.tr2angvec(np.eye(3), unit=unit), ValueError, expected)  # type: ignore[arg-type]
-    check(lambda: pk.trprint(I4, unit=unit), ValueError, expected)  # type: ignore[arg-type]
+    check(lambda: pk.trprint(I4, unit=unit, file=None), ValueError, expected)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("orient", ["xyz", "rpy", "RPY/XYZ", "euler", "quaternion", "", None])
@@ -288,16 +292,16 @@ def test_unknown_orient(orient: object) -> None:
         + re.escape(repr(orient))
         + "$"
     )
-    check(lambda: pk.trprint(I4, orient=orient), ValueError, expected)  # type: ignore[arg-type]
+    check(lambda: pk.trprint(I4, orient=orient, file=None), ValueError, expected)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("fmt", ["{:d}", "{}{}", "{x}", "{:.4q}", "{", "{0[1]}", "{0.foo}"])
 def test_bad_fmt(fmt: str) -> None:
     expected = "^" + re.escape(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
-    check(lambda: pk.trprint(I4, fmt=fmt), ValueError, expected)
+    check(lambda: pk.trprint(I4, fmt=fmt, file=None), ValueError, expected)
 
 
 @pytest.mark.parametrize("fmt", [4, None, b"{:.4g}"])
 def test_fmt_not_a_string(fmt: object) -> None:
     expected = "^" + re.escape(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
-    check(lambda: pk.trprint(I4, fmt=fmt), TypeError, expected)  # type: ignore[arg-type]
+    check(lambda: pk.trprint(I4, fmt=fmt, file=None), TypeError, expected)  # type: ignore[arg-type]

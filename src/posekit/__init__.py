@@ -40,6 +40,7 @@ from .core.transforms import (
     trotz,
 )
 from .core.twovec import oa2r, oa2tr
+from .plot import tranimate, trplot
 from .printing import trprint
 from .quaternion import Quaternion, UnitQuaternion
 from .se3 import SE3
@@ -97,6 +98,7 @@ __all__ = [
     "tr2euler",
     "tr2rpy",
     "tr2rt",
+    "tranimate",
     "transl",
     "trexp",
     "trinterp",
@@ -109,6 +111,7 @@ __all__ = [
     "trotx",
     "troty",
     "trotz",
+    "trplot",
     "trprint",
     "tw2screw",
     "vex",

@@ -125,6 +125,14 @@ def choice(value: object, name: str, allowed: tuple[str, ...]) -> str:
     raise ValueError(f"{name}: expected one of {options}, got {value!r}")
 
 
+def boolean(value: object, name: str) -> bool:
+    """Require ``value`` to be a bool (``True``/``False`` or a NumPy bool), for options such
+    as ``check=``: a number or a string is a ``TypeError`` rather than a truthiness guess."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name}: expected True or False, got {value!r}")
+
+
 def finite_scalar(value: float, name: str) -> float:
     """Return ``float(value)``, raising ``ValueError`` for NaN or infinity."""
     v = float(value)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable
+from typing import Protocol, overload
 
 import numpy as np
 
@@ -15,6 +17,22 @@ from .core.rpy import tr2rpy
 __all__ = ["trprint"]
 
 ORIENTS = ("rpy/xyz", "rpy/zyx", "eul", "angvec", "quat")
+
+
+class SupportsWrite(Protocol):
+    """What ``file=`` takes: an object with ``write(str)``, as for :func:`print`."""
+
+    def write(self, s: str, /) -> object: ...
+
+
+class _Stdout:
+    """The default of ``file=``: ``sys.stdout`` as it is at the time of the call."""
+
+    def __repr__(self) -> str:
+        return "sys.stdout"
+
+
+STDOUT = _Stdout()
 
 
 def _fmt(values: Iterable[float], fmt: str) -> str:
@@ -52,11 +70,43 @@ def _orientations(R: np.ndarray, orient: str, unit: str, fmt: str) -> list[str]:
     return [f"{orient} = ({_fmt(x, fmt)}) {u}" for x in angles]
 
 
-def trprint(T: object, orient: str = "rpy/xyz", unit: str = "rad", fmt: str = "{:.4g}") -> str:
-    """A one-line human-readable form of each pose, e.g. ``t = (1, 2, 3); rpy/xyz = (...)``.
+@overload
+def trprint(
+    T: object,
+    orient: str = ...,
+    unit: str = ...,
+    fmt: str = ...,
+    label: str = ...,
+    *,
+    file: None,
+) -> str: ...
 
-    A 4x4 transform prints its translation and orientation, a 3x3 rotation its orientation;
-    a batch gives one line per pose, in C order, joined by newlines.
+
+@overload
+def trprint(
+    T: object,
+    orient: str = ...,
+    unit: str = ...,
+    fmt: str = ...,
+    label: str = ...,
+    file: SupportsWrite | _Stdout = ...,
+) -> None: ...
+
+
+def trprint(
+    T: object,
+    orient: str = "rpy/xyz",
+    unit: str = "rad",
+    fmt: str = "{:.4g}",
+    label: str = "",
+    file: SupportsWrite | _Stdout | None = STDOUT,
+) -> str | None:
+    """Print a one-line human-readable form of each pose, ``t = (1, 2, 3); rpy/xyz = (...)``.
+
+    As the toolbox's ``trprint``: the text goes to ``file`` (standard output by default),
+    and ``file=None`` returns it instead. A 4x4 transform prints its translation and
+    orientation, a 3x3 rotation its orientation; a batch gives one line per pose, in C
+    order.
 
     Parameters
     ----------
@@ -69,26 +119,43 @@ def trprint(T: object, orient: str = "rpy/xyz", unit: str = "rad", fmt: str = "{
         Unit of the angles.
     fmt : str
         Format of each number, for ``str.format``.
+    label : str
+        Written before each line as ``label: ``; empty for none.
+    file : file-like or None
+        Where to print (anything with ``write``); ``None`` returns the text instead.
 
     Returns
     -------
-    str
+    str or None
+        The text (lines joined by newlines) when ``file`` is None, else None.
 
     Raises
     ------
     ValueError
         For an unknown ``orient`` or ``unit``, a ``fmt`` that does not format a number, or
         ``T`` of another shape.
+    TypeError
+        For a ``label`` that is not a string or a ``file`` without ``write``.
 
     Examples
     --------
     >>> import posekit as pk
     >>> T = pk.transl(1, 2, 3) @ pk.rpy2tr(10, 20, 30, unit="deg")
     >>> pk.trprint(T, unit="deg")
-    't = (1, 2, 3); rpy/xyz = (10, 20, 30) deg'
-    >>> pk.trprint(T, orient="angvec", unit="deg", fmt="{:.3f}")
-    't = (1.000, 2.000, 3.000); angvec = (38.630 deg | 0.386, 0.438, 0.812)'
+    t = (1, 2, 3); rpy/xyz = (10, 20, 30) deg
+    >>> pk.trprint(T, orient="angvec", unit="deg", fmt="{:.3f}", label="T")
+    T: t = (1.000, 2.000, 3.000); angvec = (38.630 deg | 0.386, 0.438, 0.812)
+    >>> pk.trprint(pk.rotx(90, unit="deg"), orient="quat", file=None)
+    'quat = (0.7071, 0.7071, 0, 0)'
     """
+    if not isinstance(label, str):
+        raise TypeError(f"label: expected a string, got {label!r}")
+    if (
+        file is not None
+        and not isinstance(file, _Stdout)
+        and not callable(getattr(file, "write", None))
+    ):
+        raise TypeError(f"file: expected a file-like object with write() or None, got {file!r}")
     orient = choice(orient, "orient", ORIENTS)
     unit_factor(unit)
     fmt = _check_fmt(fmt)
@@ -99,4 +166,12 @@ def trprint(T: object, orient: str = "rpy/xyz", unit: str = "rad", fmt: str = "{
     lines = _orientations(flat[:, :3, :3], orient, unit, fmt)
     if a.shape[-1] == 4:
         lines = [f"t = ({_fmt(t, fmt)}); {o}" for t, o in zip(flat[:, :3, 3], lines, strict=True)]
-    return "\n".join(lines)
+    if label:
+        lines = [f"{label}: {line}" for line in lines]
+    text = "\n".join(lines)
+    if file is None:
+        return text
+    out = sys.stdout if isinstance(file, _Stdout) else file
+    if text:
+        out.write(text + "\n")
+    return None

@@ -378,7 +378,7 @@ class MatrixPose(Rotations):
     # -- text and plots -------------------------------------------------------------------
 
     def _str_lines(self, flat: FloatArray) -> list[str]:
-        return trprint(flat).split("\n")
+        return trprint(flat, file=None).split("\n")
 
     def plot(self, **kwargs: Any) -> Any:
         """Draw the frame of each pose with :func:`posekit.plot.trplot` (needs matplotlib).
