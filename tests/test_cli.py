@@ -379,7 +379,8 @@ def test_help_and_version() -> None:
     ):
         assert usage in out
     assert run(["show", "rotx", "1", "-h"])[0] == 0
-    assert run(["--version"]) == (0, f"posekit {version('posekit')}\n", "")
+    assert run(["--version"]) == (0, f"posekit {pk.__version__}\n", "")
+    assert pk.__version__ == version("posekit")
 
 
 # -- pictures -------------------------------------------------------------------------------
@@ -531,3 +532,4 @@ def test_the_console_script_outputs_and_fails_cleanly() -> None:
     assert empty.returncode == 2
     assert "Traceback" not in empty.stderr
     assert empty.stderr.count("\n") == 1
+

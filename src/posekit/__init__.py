@@ -5,6 +5,8 @@ chapter of Corke's *Robotics, Vision and Control*, with the toolbox's names, bat
 leading dimensions and exact at every singularity. See ``docs/conventions.md``.
 """
 
+__version__ = "0.2.0.dev0"
+
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.average import angdiff, angdist, qmean, trmean
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
