@@ -532,4 +532,3 @@ def test_the_console_script_outputs_and_fails_cleanly() -> None:
     assert empty.returncode == 2
     assert "Traceback" not in empty.stderr
     assert empty.stderr.count("\n") == 1
-
