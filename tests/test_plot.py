@@ -9,6 +9,7 @@ drawn (matplotlib has no public getter for it).
 from __future__ import annotations
 
 import io
+import itertools
 import subprocess
 import sys
 from pathlib import Path
@@ -21,12 +22,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib import animation
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from PIL import Image
 
 import posekit as pk
-from posekit.plot import MAX_LABELLED, FrameArtists, tranimate, trplot
+from posekit.plot import MAX_LABELLED, FrameArtists, default_length, tranimate, trplot
 
 RNG = np.random.default_rng(20240605)
 EYE = np.eye(3)
@@ -243,6 +245,108 @@ def test_a_thousand_frames_draw_and_render() -> None:
     drawn.ax.figure.savefig(io.BytesIO(), format="png", dpi=40)
 
 
+def label_points(drawn: FrameArtists) -> np.ndarray:
+    texts = (*drawn.axis_labels, *drawn.frame_labels)
+    return np.array([t.get_position_3d() for t in texts]).reshape(-1, 3)
+
+
+def shaft_lengths(drawn: FrameArtists) -> np.ndarray:
+    seg = np.concatenate([segments(c) for c in drawn.axes])
+    return np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)
+
+
+SCENES = {
+    "one frame far away": pk.transl(100, 0, 0) @ pk.trotz(0.3),
+    "the origin and a frame at 100": np.stack([np.eye(4), pk.transl(100, 0, 0)]),
+    "a batch within 6": poses(20),
+    "a batch within 2e4": pk.rand_tr(RNG, (5,), trange=(-1e4, 1e4)),
+    "a batch within 2e-3": pk.rand_tr(RNG, (5,), trange=(-1e-3, 1e-3)),
+    "a line of frames": np.stack([pk.transl(x, 0, 0) for x in (0.0, 3.0, 7.0)]),
+    "far from the origin": pk.transl(1234567.5, 0, 0) @ pk.troty(1.0),
+    "the gallery's frame": np.stack(
+        [np.eye(4), pk.transl(1, 2, 0.5) @ pk.rpy2tr(20, 30, 40, unit="deg")]
+    ),
+}
+
+
+def extent(T: np.ndarray) -> float:
+    t = T.reshape(-1, 4, 4)[:, :3, 3]
+    return float((t.max(axis=0) - t.min(axis=0)).max())
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_the_default_length_is_a_fifth_of_the_scene_and_at_least_1(name: str) -> None:
+    T = SCENES[name]
+    expected = max(1.0, extent(T) / 5.0)
+    assert default_length(T) == expected
+    drawn = trplot(T, ax=new_ax())
+    np.testing.assert_allclose(shaft_lengths(drawn), expected, rtol=1e-9)
+
+
+def test_arrow_length_scales_with_the_scene() -> None:
+    T = np.stack([np.eye(4), pk.transl(3, -4, 12) @ pk.trotx(1.0)])  # 12 apart
+    for scale in (1.0, 10.0, 1e3, 1e6):
+        S = T.copy()
+        S[:, :3, 3] *= scale
+        drawn = trplot(S, ax=new_ax())
+        np.testing.assert_allclose(shaft_lengths(drawn), max(1.0, 12.0 * scale / 5), rtol=1e-9)
+    ax = new_ax()
+    anim = tranimate(pk.transl(100, 0, 0), nframes=3, ax=ax, style="line")
+    anim.save("unused.rec", writer=Recorder(ax.collections[0]))
+    seg = segments(ax.collections[0])
+    np.testing.assert_allclose(np.linalg.norm(seg[0, 1] - seg[0, 0]), 20.0)  # the path's extent
+    assert default_length(pk.SE3(pk.transl(50, 0, 0))) == 1.0
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_limits_contain_every_frame_and_label_with_a_margin(name: str) -> None:
+    drawn = trplot(SCENES[name], frame="A", ax=new_ax())
+    lo, hi = limits(drawn.ax)
+    pts = np.concatenate((drawn_points(drawn), label_points(drawn)))
+    margin = 0.05 * float((pts.max(axis=0) - pts.min(axis=0)).max())
+    assert np.all(pts.min(axis=0) - lo >= margin)
+    assert np.all(hi - pts.max(axis=0) >= margin)
+
+
+def tick_label_boxes(ax: object) -> list[tuple[str, object]]:
+    """The window extents of the tick labels that are shown, drawn on an Agg canvas."""
+    fig = ax.figure  # type: ignore[attr-defined]
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = []
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # type: ignore[attr-defined]
+        lo, hi = sorted(axis.get_view_interval())
+        for tick in axis.get_major_ticks():
+            label = tick.label1
+            shown = label.get_visible() and label.get_text()
+            if shown and lo - 1e-9 * (hi - lo) <= tick.get_loc() <= hi + 1e-9 * (hi - lo):
+                boxes.append((label.get_text(), label.get_window_extent(renderer)))
+    return boxes
+
+
+@pytest.mark.parametrize("size", [(6.4, 4.8), (5.0, 5.0), (4.0, 4.0)])
+@pytest.mark.parametrize("name", SCENES)
+def test_tick_labels_do_not_overlap(name: str, size: tuple[float, float]) -> None:
+    drawn = trplot(SCENES[name], ax=Figure(figsize=size).add_subplot(projection="3d"))
+    boxes = tick_label_boxes(drawn.ax)
+    assert len(boxes) >= 6  # at least two labelled ticks on each axis
+    for (a, box_a), (b, box_b) in itertools.combinations(boxes, 2):
+        assert not box_a.overlaps(box_b), (a, b)
+
+
+def test_a_title_is_set_when_given() -> None:
+    drawn = trplot(pk.transl(1, 0, 0), ax=new_ax(), title="transl(1, 0, 0)")
+    assert drawn.ax.get_title() == "transl(1, 0, 0)"
+    assert trplot(np.eye(4), ax=new_ax()).ax.get_title() == ""
+    ax = new_ax()
+    anim = tranimate(pk.trotx(1.0), nframes=2, ax=ax, title="rotx")
+    anim.save("unused.rec", writer=Recorder(ax.collections[0]))
+    assert ax.get_title() == "rotx"
+    with pytest.raises(TypeError, match="title: expected a str, got 3"):
+        trplot(np.eye(4), ax=new_ax(), title=3)  # type: ignore[arg-type]
+
+
 # -- errors ---------------------------------------------------------------------------------
 
 
@@ -327,7 +431,7 @@ def test_tranimate_moves_by_slerp_from_the_identity() -> None:
 def test_tranimate_along_a_batch_and_from_a_start() -> None:
     Ts = poses(3)
     ax = new_ax()
-    anim = tranimate(Ts, nframes=None, ax=ax, style="line")
+    anim = tranimate(Ts, nframes=None, ax=ax, style="line", length=1.0)
     rec = Recorder(ax.collections[0])
     anim.save("unused.rec", writer=rec)
     np.testing.assert_allclose(np.array(rec.frames)[:, 0], shafts_of(Ts), atol=1e-12)
@@ -340,7 +444,7 @@ def test_tranimate_along_a_batch_and_from_a_start() -> None:
     np.testing.assert_allclose(np.array(rec.frames)[1, 0], shafts_of(np.eye(4)), atol=1e-12)
 
     ax = new_ax()
-    anim = tranimate(Ts, nframes=5, ax=ax, style="line")  # 5 frames over 2 segments
+    anim = tranimate(Ts, nframes=5, ax=ax, style="line", length=1.0)  # 5 frames, 2 segments
     rec = Recorder(ax.collections[0])
     anim.save("unused.rec", writer=rec)
     np.testing.assert_allclose(np.array(rec.frames)[::2, 0], shafts_of(Ts), atol=1e-12)

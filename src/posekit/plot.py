@@ -42,15 +42,26 @@ from .core.transforms import homtrans, r2t
 if TYPE_CHECKING:
     from matplotlib.animation import FuncAnimation
 
-__all__ = ["MAX_LABELLED", "FrameArtists", "tranimate", "trplot"]
+__all__ = [
+    "MAX_LABELLED",
+    "MOVIE_SUFFIXES",
+    "FrameArtists",
+    "default_length",
+    "tranimate",
+    "trplot",
+]
 
 #: A batch of more frames than this is drawn without labels unless each frame has a name.
 MAX_LABELLED = 10
+#: The movie files :func:`tranimate` writes: ``.gif`` (pillow) and ``.mp4`` (ffmpeg).
+MOVIE_SUFFIXES = (".gif", ".mp4")
 
 _STYLES = ("arrow", "line", "rgb")
 _RGB = ("red", "green", "blue")
 _HEAD_LENGTH, _HEAD_WIDTH = 0.15, 0.05  # fractions of the axis length
 _LABEL_AT, _ORIGIN_AT = 1.12, -0.08  # label positions, fractions of the axis length
+_MARGIN = 0.06  # of the largest extent, added to each side of the limits
+_TICKS = 4  # tick intervals on the longest side of the box; fewer on shorter sides
 _PLAIN_NAME = re.compile(r"[A-Za-z0-9]+")
 _NEEDS_MPL = "posekit.plot needs matplotlib: pip install 'posekit[plot]'"
 
@@ -147,6 +158,16 @@ class _Geometry:
 
 def _geometry(P: FloatArray, length: float) -> _Geometry:
     return _Geometry(homtrans(P[:, None], _local_points(length)))
+
+
+def _scene_length(P: FloatArray) -> float:
+    """A fifth of the largest side of the box around the origins of P, at least 1."""
+    t = P[:, :3, 3]
+    return max(1.0, float((t.max(axis=0) - t.min(axis=0)).max()) / 5.0)
+
+
+def _length(length: object, P: FloatArray) -> float:
+    return _scene_length(P) if length is None else _positive(length, "length")
 
 
 def _positive(x: object, name: str) -> float:
@@ -271,18 +292,37 @@ def _labels(
     return tuple(tips), tuple(origins)
 
 
+def _ticks(ax: Any, spans: FloatArray) -> None:
+    """Tick intervals in proportion to each side of the box, so that labels do not crowd."""
+    from matplotlib.ticker import MaxNLocator
+
+    longest = max(float(spans.max()), 1e-300)
+    for axis, span in zip((ax.xaxis, ax.yaxis, ax.zaxis), spans, strict=True):
+        bins = max(2, round(_TICKS * float(span) / longest))
+        axis.set_major_locator(MaxNLocator(nbins=bins, steps=[1, 2, 2.5, 5, 10]))
+
+
 def _fit(ax: Any, lo: FloatArray, hi: FloatArray, had_data: bool) -> None:
-    """Limits that cover ``[lo, hi]`` (and earlier data), with equal aspect."""
+    """Limits that cover ``[lo, hi]`` (and earlier data) with a margin, with equal aspect."""
     ax.auto_scale_xyz(*np.stack((lo, hi), axis=1), had_data=had_data)
     lo = np.array([ax.xy_dataLim.x0, ax.xy_dataLim.y0, ax.zz_dataLim.x0])
     hi = np.array([ax.xy_dataLim.x1, ax.xy_dataLim.y1, ax.zz_dataLim.x1])
     span = hi - lo
-    pad = 0.04 * max(float(span.max()), 1e-9)
+    pad = _MARGIN * max(float(span.max()), 1e-9)
     lo, hi = lo - pad, hi + pad
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(tuple(hi - lo))
+    _ticks(ax, hi - lo)
+
+
+def _title(ax: Any, title: object) -> None:
+    if title is None:
+        return
+    if not isinstance(title, str):
+        raise TypeError(f"title: expected a str, got {title!r}")
+    ax.set_title(title)
 
 
 # -- public ------------------------------------------------------------------------------
@@ -292,17 +332,19 @@ def trplot(
     T: object,
     frame: str | Sequence[str] | None = None,
     color: object = None,
-    length: float = 1.0,
+    length: float | None = None,
     style: str = "arrow",
     ax: Any = None,
     axislabels: bool = True,
     width: float = 1.5,
+    title: str | None = None,
 ) -> FrameArtists:
     """Draw the coordinate frame of each pose in a 3D axes.
 
     Axis i of a pose ``T = [[R, t], [0, 1]]`` is drawn from ``t`` to
     ``homtrans(T, length * e_i) = t + length R e_i``. The axes get limits that cover every
-    origin and tip (and what they held before) and equal aspect.
+    origin, tip and label (and what they held before) with a margin, equal aspect, and tick
+    intervals in proportion to the sides of the box so that tick labels do not crowd.
 
     Parameters
     ----------
@@ -315,8 +357,9 @@ def trplot(
         ``MAX_LABELLED`` frames is labelled only when given one name per frame.
     color : matplotlib colour or sequence of three, optional
         Colour of all axes, or of the x, y and z axes; default ``"C0"``.
-    length : float
-        Length of the drawn axes.
+    length : float, optional
+        Length of the drawn axes; default :func:`default_length` of ``T``, which grows with
+        the extent of the scene (1 for frames within 5 units of each other).
     style : {"arrow", "line", "rgb"}
         Arrow heads, plain lines, or arrow heads with red, green, blue axes.
     ax : mpl_toolkits.mplot3d.Axes3D, optional
@@ -325,6 +368,8 @@ def trplot(
         Label the axis tips.
     width : float
         Line width.
+    title : str, optional
+        Title of the axes.
 
     Returns
     -------
@@ -344,7 +389,7 @@ def trplot(
     _mpl()
     style = choice(style, "style", _STYLES)
     P = _poses(T)
-    g = _geometry(P, _positive(length, "length"))
+    g = _geometry(P, _length(length, P))
     names, labelled = _names(frame, len(P))
     colours = _colours(style, color)
     lw = _positive(width, "width")
@@ -354,7 +399,33 @@ def trplot(
     axes, heads = _draw(ax, g, style, colours, lw)
     tips, origins = _labels(ax, g, names, colours, axislabels) if labelled else ((), ())
     _fit(ax, *g.bounds(), had_data)
+    _title(ax, title)
     return FrameArtists(ax, axes, heads, tips, origins)
+
+
+def default_length(T: object) -> float:
+    """The axis length :func:`trplot` and :func:`tranimate` draw when given none.
+
+    A fifth of the largest side of the box around the origins of the poses, and at least 1:
+    unit axes for frames within 5 units of each other, longer ones in a larger scene.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4) or (..., 3, 3), or an object with such an ``.A``
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> import numpy as np, posekit as pk
+    >>> from posekit.plot import default_length
+    >>> T = pk.transl(100, 0, 0)
+    >>> default_length(T), default_length(np.stack([np.eye(4), T]))
+    (1.0, 20.0)
+    """
+    return _scene_length(_poses(T))
 
 
 def _path(T: object, start: object, nframes: int | None) -> FloatArray:
@@ -418,11 +489,11 @@ def _writer(movie: object, fps: int) -> Any:
 
     if not isinstance(movie, str | os.PathLike):
         raise TypeError(f"movie: expected a file name, got {movie!r}")
-    suffix = os.fsdecode(movie).lower().rsplit(".", 1)[-1]
+    suffix = os.path.splitext(os.fsdecode(movie))[1].lower()
     writer: animation.AbstractMovieWriter
-    if suffix == "gif":
+    if suffix == ".gif":
         writer = animation.PillowWriter(fps=fps)
-    elif suffix == "mp4":
+    elif suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
             raise RuntimeError(
                 f"movie: writing {os.fsdecode(movie)!r} needs ffmpeg, which was not found; "
@@ -444,11 +515,12 @@ def tranimate(
     ax: Any = None,
     frame: str | None = None,
     color: object = None,
-    length: float = 1.0,
+    length: float | None = None,
     style: str = "arrow",
     axislabels: bool = True,
     width: float = 1.5,
     dpi: float | None = None,
+    title: str | None = None,
 ) -> FuncAnimation:
     """Animate a frame moving from ``start`` to ``T``, or along a batch of poses.
 
@@ -468,8 +540,8 @@ def tranimate(
         Frames per second.
     movie : str or path, optional
         Also write the animation to this ``.gif`` (pillow) or ``.mp4`` (ffmpeg) file.
-    ax, frame, color, length, style, axislabels, width
-        As for :func:`trplot` (one frame name).
+    ax, frame, color, length, style, axislabels, width, title
+        As for :func:`trplot` (one frame name; the default length is that of the path).
     dpi : float, optional
         Resolution of the movie; default the figure's.
 
@@ -496,7 +568,7 @@ def tranimate(
     _mpl()
     style = choice(style, "style", _STYLES)
     P = _path(T, start, nframes)
-    g = _geometry(P, _positive(length, "length"))
+    g = _geometry(P, _length(length, P))
     fps = _count(fps, "fps", 1)
     if frame is not None and not isinstance(frame, str):
         raise ValueError(f"frame: expected one name, got {frame!r}")
@@ -511,6 +583,7 @@ def tranimate(
     axes, heads = _draw(ax, first, style, colours, lw)
     tips, origins = _labels(ax, first, [frame], colours, axislabels)
     _fit(ax, *g.bounds(), had_data)
+    _title(ax, title)
 
     update = _updater(g, FrameArtists(ax, axes, heads, tips, origins))
     anim = _animation_class()(ax.figure, update, frames=len(P), interval=1000.0 / fps)
