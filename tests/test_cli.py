@@ -12,9 +12,11 @@ import contextlib
 import io
 import json
 import math
+import re
 import shutil
 import subprocess
 import sys
+import tracemalloc
 from importlib.metadata import version
 from pathlib import Path
 from unittest import mock
@@ -25,7 +27,7 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from matplotlib import animation
 from PIL import Image
@@ -33,12 +35,19 @@ from PIL import Image
 import posekit as pk
 from posekit import cli
 from posekit.cli import NEAR, main
+from posekit.plot import FrameArtists
+from strategies import transforms
 
 DEG = math.pi / 180.0
 
 
 def words(text: str) -> list[str]:
     return text.split()
+
+
+def fmt(a: np.ndarray) -> list[str]:
+    """The numbers of ``a``, row by row, each to full precision."""
+    return [repr(float(x)) for x in np.ravel(a)]
 
 
 def run(argv: list[str], stdin: str = "") -> tuple[int, str, str]:
@@ -200,6 +209,80 @@ def test_matrix_from_standard_input_composes_with_other_terms() -> None:
     np.testing.assert_allclose(T, pk.transl(1, 2, 3), atol=1e-15)
 
 
+# -- the printed numbers ---------------------------------------------------------------------
+
+
+def table(out: str) -> list[tuple[str, list[tuple[int, str]]]]:
+    """The rows of numbers of a text report: label, and each number with the column it ends at."""
+    rows = []
+    for line in out.splitlines()[2:]:
+        label, rest = line[:12].strip(), line[12:].split("    (")[0]
+        if label == "note":
+            break
+        cells = [(m.end() + 12, m.group()) for m in re.finditer(r"\S+", rest)]
+        rows.append((label, cells))
+    return rows
+
+
+def matrix_block(out: str) -> str:
+    lines = out.splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith("matrix "))
+    return "\n".join(lines[k : k + 4])
+
+
+MAGNITUDES = st.builds(
+    lambda m, e: m * 10.0**e, st.floats(-10.0, 10.0), st.integers(-320, 300)
+) | st.sampled_from([0.0, -0.0, -1234567.5, 1e-14, -9.99999e-15, 5e-324, -1.7e308 / 3])
+ANGLES_DEG = st.floats(-720.0, 720.0) | st.sampled_from(
+    [179.9999999, -179.9999999, 90.0000001, 1e-9, -1e-300, 180.0]
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(t=st.tuples(MAGNITUDES, MAGNITUDES, MAGNITUDES), a=ANGLES_DEG, axis=st.sampled_from("xyz"))
+def test_columns_are_aligned_and_never_run_together(
+    t: tuple[float, float, float], a: float, axis: str
+) -> None:
+    code, out, err = run(["show", "transl", *map(repr, t), f"rot{axis}", repr(a), "--deg"])
+    assert (code, err) == (0, "")
+    rows = table(out)
+    assert [len(cells) for _, cells in rows] == [4] * 4 + [3] * 5 + [4] + [3] + [4, 4]
+    ends = [end for end, _ in max((cells for _, cells in rows), key=len)]
+    for label, cells in rows:
+        assert [end for end, _ in cells] == ends[: len(cells)], label  # right-aligned columns
+        for _, cell in cells:
+            float(cell)  # one number per cell: nothing ran together
+    for line in out.splitlines()[2:15]:
+        assert line[11] == " "  # the label column ends in a space
+        assert not re.search(r"\d-", line), line  # as -1-1.74533e-09 ran together
+
+
+def test_columns_of_the_reported_cases_are_apart() -> None:
+    for argv in (["rotx", "179.9999999", "--deg"], ["transl", "-1234567.5", "0", "0"]):
+        _, out, _ = run(["show", *argv])
+        assert "-1-1.7" not in out
+        assert "0-1.23" not in out
+        assert [len(cells) for _, cells in table(out)[:4]] == [4, 4, 4, 4]
+    _, out, _ = run(["show", "transl", "-1234567.5", "0", "0"])
+    assert "-1234567.5" in matrix_block(out)  # all of it: the matrix has 9 digits
+
+
+@settings(max_examples=120, deadline=None)
+@given(T=transforms(), scale=st.sampled_from([1.0, 1e-9, 1e4, 1e9]))
+def test_the_printed_matrix_pasted_back_is_the_same_pose(T: np.ndarray, scale: float) -> None:
+    T = T.copy()
+    T[:3, 3] *= scale
+    code, out, err = run(["show", "matrix", *fmt(T)])
+    assert (code, err) == (0, "")
+    block = matrix_block(out)
+    code, again, err = run(["show", "matrix", "-"], stdin=block)
+    assert (code, err) == (0, "")
+    assert matrix_block(again) == block  # the same pose to printed precision
+    pasted = np.array(show_json("matrix", "-", stdin=block)["matrix"])
+    np.testing.assert_allclose(pasted[:3, :3], T[:3, :3], atol=6e-9)
+    np.testing.assert_allclose(pasted[:3, 3], T[:3, 3], rtol=6e-9, atol=1e-14)
+
+
 # -- singularities --------------------------------------------------------------------------
 
 
@@ -263,19 +346,98 @@ def test_a_matrix_that_is_not_a_rotation_is_refused_with_its_error() -> None:
     assert "bottom row is (0, 0, 1, 1), not (0, 0, 0, 1)" in bottom
 
 
-def test_fix_takes_the_nearest_rotation_and_says_so() -> None:
+def test_fix_takes_the_nearest_rotation_and_says_how_far_it_moved() -> None:
     values = words("0.7071 -0.7071 0 0.7071 0.7071 0 0 0 1")
     r = show_json("matrix", *values, "--fix")
     R = np.array(values, dtype=float).reshape(3, 3)
     np.testing.assert_allclose(r["matrix"], pk.r2t(pk.trnorm(R)), atol=1e-15)
-    assert r["notes"][0].startswith("matrix: not a rotation: max |R^T R - I| = ")
-    assert r["notes"][0].endswith("; replaced by the nearest rotation (--fix)")
+    moved = np.abs(pk.trnorm(R) - R).max()
+    assert r["notes"][0] == f"matrix: fixed: moved by {moved:.2g} to the nearest rotation (--fix)"
     assert any(n.startswith("eul: at gimbal lock") for n in r["notes"])
 
 
-def test_fix_of_a_rank_deficient_matrix_is_an_error() -> None:
-    msg = failure(["show", "matrix", *["0"] * 9, "--fix"])
-    assert "matrix: R: a matrix has rank below 2" in msg
+def test_fix_also_fixes_a_matrix_within_the_tolerance_but_not_an_exact_one() -> None:
+    R = pk.rotx(0.3) * (1 + 2e-7)
+    r = show_json("matrix", *fmt(R), "--fix")
+    np.testing.assert_allclose(r["matrix"], pk.r2t(pk.trnorm(R)), atol=1e-15)
+    moved = np.abs(pk.trnorm(R) - R).max()
+    assert 1e-7 < moved < 3e-7
+    assert r["notes"][0] == f"matrix: fixed: moved by {moved:.2g} to the nearest rotation (--fix)"
+    exact = show_json("matrix", *fmt(pk.rotx(0.3)), "--fix")
+    assert exact["matrix"] == pk.r2t(pk.rotx(0.3)).tolist()
+    assert not any(n.startswith("matrix") for n in exact["notes"])
+
+
+FAR = [
+    ("0 0 0 0 0 0 0 0 0", "max |R^T R - I| = 1, det = 0"),
+    ("1 0 0 0 1 0 0 0 -1", "max |R^T R - I| = 0, det = -1"),  # a reflection
+    ("-1 0 0 0 -1 0 0 0 -1", "max |R^T R - I| = 0, det = -1"),  # -I is not "fixed" into I
+    ("1.05 0 0 0 1 0 0 0 1", "max |R^T R - I| = 0.103, det = 1.05"),
+    ("1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1", "bottom row is (0, 0, 1, 1), not (0, 0, 0, 1)"),
+]
+
+
+@pytest.mark.parametrize(("matrix", "problem"), FAR, ids=[m for m, _ in FAR])
+def test_fix_refuses_a_reflection_or_a_matrix_far_from_a_rotation(
+    matrix: str, problem: str
+) -> None:
+    msg = failure(["show", "matrix", *words(matrix), "--fix"])
+    assert f"matrix: {problem}" in msg or f"matrix: not a rotation: {problem}" in msg
+    assert "--fix takes the nearest rotation only of a matrix within 0.1 of one" in msg
+
+
+def test_fix_takes_a_matrix_just_within_its_limit() -> None:
+    r = show_json("matrix", *words("1.04 0 0 0 1 0 0 0 1"), "--fix")  # 1.04^2 - 1 = 0.0816
+    np.testing.assert_allclose(r["matrix"], np.eye(4), atol=1e-15)
+    assert r["notes"][0] == "matrix: fixed: moved by 0.04 to the nearest rotation (--fix)"
+
+
+def test_atol_is_the_tolerance_of_matrix_terms() -> None:
+    off = pk.rotx(0.3) * (1 + 2e-7)  # max |R^T R - I| = 4e-7
+    r = show_json("matrix", *fmt(off))
+    assert r["matrix"] == pk.r2t(off).tolist()  # within the default 1e-6: taken as given
+    assert not any(n.startswith("matrix") for n in r["notes"])
+    assert "max |R^T R - I| = 4e-07" in failure(["show", "matrix", *fmt(off), "--atol", "1e-7"])
+    values = words("0.7071 -0.7071 0 0.7071 0.7071 0 0 0 1")  # max |R^T R - I| = 1.9e-5
+    msg = failure(["show", "matrix", *values])
+    assert "max |R^T R - I| = 1.92e-05" in msg
+    assert "(use --fix for the nearest rotation, or --atol)" in msg
+    r = show_json("matrix", *values, "--atol", "1e-4")
+    R = np.array(values, dtype=float).reshape(3, 3)
+    assert r["matrix"] == pk.r2t(R).tolist()  # shown as given, angles of the nearest rotation
+    np.testing.assert_allclose(r["rpy_xyz"], [0, 0, math.pi / 4], atol=1e-15)
+    np.testing.assert_allclose(r["quat_sxyz"], pk.r2q(pk.trnorm(R)), atol=1e-15)
+    assert r["notes"][0] == (
+        "matrix: max |R^T R - I| = 1.9e-05 is within --atol 0.0001 but not 1e-06: "
+        "the angles and the quaternion are those of the nearest rotation"
+    )
+
+
+def test_atol_is_the_tolerance_of_the_bottom_row_too() -> None:
+    values = words("1 0 0 4 0 1 0 5 0 0 1 6 0 0 1e-5 1")
+    assert "bottom row is (0, 0, 1e-05, 1)" in failure(["show", "matrix", *values])
+    r = show_json("matrix", *values, "--atol", "1e-4")
+    assert r["matrix"] == pk.transl(4, 5, 6).tolist()
+
+
+@pytest.mark.parametrize("value", ["-1", "nan", "inf", "abc", ""])
+def test_atol_must_be_a_finite_number_at_least_0(value: str) -> None:
+    msg = failure(["show", "rotx", "1", "--atol", value])
+    assert f"--atol: expected a finite number >= 0, got {value!r}" in msg
+
+
+def test_twelve_numbers_are_R_t_row_by_row_and_a_refusal_hints_at_it() -> None:
+    R, t = pk.rotz(0.4), [1.0, 2.0, 3.0]
+    kitti = np.hstack((R, np.array(t)[:, None])).ravel()  # [R t] row by row
+    np.testing.assert_allclose(matrix_of("matrix", *fmt(kitti)), pk.transl(t) @ pk.r2t(R))
+    r_then_t = [*fmt(R), "1", "2", "3"]
+    msg = failure(["show", "matrix", *r_then_t])
+    assert "the first 9 numbers form a rotation, but 12 numbers are read as [R t] row by row" in msg
+    assert "KITTI's 3x4" in msg
+    assert "KITTI" not in failure(["show", "matrix", *["2"] * 12])
+    assert "KITTI's 3x4" in failure(["show", "matrix", *r_then_t, "--fix"])
+    _, out, _ = run(["show", "--help"])
+    assert "[R t] (3x4, r11 r12 r13 t1 r21 ... t3, as KITTI)" in " ".join(out.split())
 
 
 # -- every error path -----------------------------------------------------------------------
@@ -303,7 +465,11 @@ ERRORS = [
     (["show", "angvec", "1", "0", "0", "0"], "angvec: v: expected a non-zero axis for a non-zero"),
     (["show", "oa", "1", "0", "0", "2", "0", "0"], "oa: o and a: expected non-parallel vectors"),
     (["show", "oa", "0", "0", "0", "1", "0", "0"], "oa: o: expected a non-zero vector"),
-    (["show", "matrix"], "matrix needs 9, 12 or 16 numbers (matrix m11 m12 ... row by row, or"),
+    (
+        ["show", "matrix"],
+        "matrix needs 9, 12 or 16 numbers (matrix m11 m12 ... row by row (12 numbers: [R t], "
+        "KITTI's 3x4), or matrix -), got 0",
+    ),
     (["show", "matrix", "1", "2", "3"], "matrix needs 9, 12 or 16 numbers"),
     (["show", "matrix", *["1"] * 10], "matrix needs 9, 12 or 16 numbers"),
     (["show", "matrix", *["1"] * 8, "x"], "matrix needs 9, 12 or 16 numbers"),
@@ -331,16 +497,49 @@ def test_long_words_are_cut_in_messages() -> None:
 @pytest.mark.parametrize(
     ("stdin", "message"),
     [
-        ("", "matrix -: standard input is empty (matrix m11 m12 ... row by row, or matrix -)"),
+        ("", "matrix -: standard input is empty (matrix m11 m12 ... row by row (12 numbers"),
         ("  \n\t ", "matrix -: standard input is empty"),
         ("1 0 0 0 1 0 0 0", "matrix needs 9, 12 or 16 numbers (matrix m11 m12 ... row by"),
         ("1 0 0 0 1 0 0 0 one", "matrix -: expected a number, got 'one'"),
         ("1 0 0 0 1 0 0 0 inf", "matrix -: expected a finite number, got 'inf'"),
         ("__import__('os')", "matrix -: expected a number, got '__import__'"),
+        (" ".join(["1"] * 17), "matrix needs 9, 12 or 16 numbers (matrix m11"),
+        (" ".join(["1"] * 17), "), got more than 16"),
+        ("1 " * 20 + "one", "), got more than 16"),
+        ("1 " * 16 + "one", "matrix -: expected a number, got 'one'"),
+        ("matrix matrix 1", "matrix -: expected a number, got 'matrix'"),
+        ("1" * 5000, "matrix -: expected a number, got '1111111111"),
     ],
 )
 def test_bad_standard_input(stdin: str, message: str) -> None:
     assert message in failure(["show", "matrix", "-"], stdin)
+
+
+def test_the_commands_own_matrix_label_may_come_along_on_standard_input() -> None:
+    _, out, _ = run(["show", "rotx", "30", "transl", "1", "2", "3", "--deg"])
+    block = "\n".join(out.splitlines()[2:6])
+    assert block.startswith("matrix ")
+    np.testing.assert_allclose(
+        matrix_of("matrix", "-", stdin=block),
+        pk.trotx(30, unit="deg") @ pk.transl(1, 2, 3),
+        atol=5e-9,
+    )
+
+
+def test_large_standard_input_is_refused_in_bounded_memory() -> None:
+    stdin = io.StringIO("1 " * 4_000_000)  # 8 MB: converted whole, it took half a gigabyte
+    err = io.StringIO()
+    tracemalloc.start()
+    try:
+        with mock.patch.object(sys, "stdin", stdin), contextlib.redirect_stderr(err):
+            code = main(["show", "matrix", "-"])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert code == 2
+    assert "), got more than 16" in err.getvalue()
+    assert peak < 1_000_000
+    assert stdin.tell() < 10_000  # it stopped reading
 
 
 def test_unreadable_standard_input() -> None:
@@ -386,16 +585,65 @@ def test_help_and_version() -> None:
 # -- pictures -------------------------------------------------------------------------------
 
 
-def test_plot_writes_a_png(tmp_path: Path) -> None:
+def test_plot_writes_a_png_and_says_so(tmp_path: Path) -> None:
     path = tmp_path / "pose.png"
     code, out, err = run(["show", "transl", "1", "0", "0", "rotz", "0.5", "--plot", str(path)])
-    assert (code, err) == (0, "")
+    assert (code, err) == (0, f"posekit: wrote {path} (picture)\n")
     assert out.startswith("pose")
     with Image.open(path) as im:
         assert np.asarray(im.convert("L"), dtype=float).std() > 10.0
 
 
-def test_animate_writes_a_gif(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_plot_keeps_the_name_given_and_its_suffix_gives_the_format(tmp_path: Path) -> None:
+    path = tmp_path / "pose.v1.PDF"
+    code, _, err = run(["show", "rotx", "1", "--plot", str(path)])
+    assert (code, err) == (0, f"posekit: wrote {path} (picture)\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pose.v1.PDF"]
+    assert path.read_bytes().startswith(b"%PDF")
+
+
+def drawn_by_the_command(monkeypatch: pytest.MonkeyPatch, *args: str) -> list[FrameArtists]:
+    drawn: list[FrameArtists] = []
+    real = cli.trplot
+
+    def recording(*a: object, **k: object) -> FrameArtists:
+        drawn.append(real(*a, **k))  # type: ignore[arg-type]
+        return drawn[-1]
+
+    monkeypatch.setattr(cli, "trplot", recording)
+    code, _, err = run(["show", *args])
+    assert code == 0
+    assert err.startswith("posekit: wrote ")
+    return drawn
+
+
+def test_the_picture_is_titled_with_the_chain_and_fits_a_far_frame(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    world, pose = drawn_by_the_command(
+        monkeypatch, "transl", "100", "0", "0", "--plot", str(tmp_path / "far.png")
+    )
+    assert pose.ax.get_title() == "transl(100, 0, 0)"
+    for drawn, origin in ((world, [0, 0, 0]), (pose, [100, 0, 0])):
+        shafts = [np.asarray(c._segments3d)[0] for c in drawn.axes]  # type: ignore[attr-defined]
+        for i, (start, tip) in enumerate(shafts):
+            np.testing.assert_allclose(start, origin)
+            np.testing.assert_allclose(tip - start, 20.0 * np.eye(3)[i])  # a fifth of 100
+    lo = np.array([pose.ax.get_xlim()[0], pose.ax.get_ylim()[0], pose.ax.get_zlim()[0]])
+    hi = np.array([pose.ax.get_xlim()[1], pose.ax.get_ylim()[1], pose.ax.get_zlim()[1]])
+    assert np.all(lo < 0)
+    assert np.all(hi > [100, 20, 20])
+
+
+def test_a_long_chain_title_is_cut(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    chain = ["rotx", "0.1"] * 20
+    (_, pose) = drawn_by_the_command(monkeypatch, *chain, "--plot", str(tmp_path / "a.png"))
+    assert pose.ax.get_title().startswith("rotx(0.1) * rotx(0.1) * ")
+    assert pose.ax.get_title().endswith("...")
+    assert len(pose.ax.get_title()) == 60
+
+
+def test_animate_writes_a_gif_and_says_so(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     calls: list[dict[str, object]] = []
     real = cli.tranimate
 
@@ -406,25 +654,42 @@ def test_animate_writes_a_gif(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -
     monkeypatch.setattr(cli, "tranimate", fewer_frames)
     path = tmp_path / "pose.gif"
     code, _, err = run(["show", "roty", "1", "--animate", str(path)])
-    assert (code, err) == (0, "")
+    assert (code, err) == (0, f"posekit: wrote {path} (animation)\n")
     assert calls[0]["movie"] == str(path)
     with Image.open(path) as im:
         assert im.n_frames == 3
         assert np.asarray(im.convert("L"), dtype=float).std() > 10.0
 
 
-def test_picture_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def bad_picture_names(tmp_path: Path) -> list[tuple[str, str, str]]:
+    return [
+        ("--plot", "", "--plot: expected a file name such as pose.png, got ''"),
+        ("--animate", " ", "--animate: expected a file name such as pose.gif, got ' '"),
+        ("--plot", str(tmp_path), f"--plot: {str(tmp_path)!r} is a directory; expected a file"),
+        ("--animate", str(tmp_path), f"--animate: {str(tmp_path)!r} is a directory"),
+        ("--plot", str(tmp_path / "pose"), "--plot: expected a file name ending in one of .eps"),
+        ("--plot", str(tmp_path / "pose"), "(no suffix)"),
+        ("--plot", str(tmp_path / "a.notaformat"), "(suffix '.notaformat')"),
+        ("--animate", str(tmp_path / "a.png"), "--animate: expected a file name ending in one of"),
+        ("--animate", str(tmp_path / "gif"), ".gif .mp4, got"),
+    ]
+
+
+def test_a_picture_name_that_is_empty_a_directory_or_without_a_format_is_refused(
+    tmp_path: Path,
+) -> None:
+    for option, name, message in bad_picture_names(tmp_path):
+        assert message in failure(["show", "rotx", "1", option, name])
+        assert message in failure(["show", "rotx", "1", f"{option}={name}"])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_pictures_that_cannot_be_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     def status(*args: str) -> tuple[int, str]:
         code, _, err = run(["show", "rotx", "1", *args])
         assert err.count("\n") == 1
         return code, err
 
-    code, err = status("--animate", str(tmp_path / "a.png"))
-    assert code == 2
-    assert "--animate: movie: expected a file name ending in .gif or .mp4" in err
-    code, err = status("--plot", str(tmp_path / "a.notaformat"))
-    assert code == 2
-    assert "--plot: Format 'notaformat' is not supported" in err
     code, err = status("--plot", str(tmp_path / "missing" / "a.png"))
     assert code == 1
     assert "--plot: cannot write" in err

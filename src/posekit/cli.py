@@ -39,15 +39,24 @@ from .core.rotations import isrot, rotation_error, trnorm
 from .core.rpy import rpy2tr, tr2rpy
 from .core.transforms import t2r, transl, trotx, troty, trotz
 from .core.twovec import oa2tr
-from .plot import tranimate, trplot
+from .plot import MOVIE_SUFFIXES, default_length, tranimate, trplot
 
-__all__ = ["NEAR", "main"]
+__all__ = ["ATOL", "FIX_LIMIT", "NEAR", "main"]
 
 #: A representation is reported "near" a singularity within this many radians of it.
 NEAR = 1e-6
+#: Default of ``--atol``: a ``matrix`` is a rotation when ``|RᵀR - I| <= ATOL`` elementwise
+#: and ``det R > 0``, the library's default tolerance for float64 (six-digit printouts pass).
+ATOL = 1e-6
+#: ``--fix`` takes the nearest rotation only of a matrix within this of SO(3) (max |RᵀR - I|).
+FIX_LIMIT = 0.1
 
 _AT = lock_tol(np.float64)
 _SEPARATORS = re.compile(r"[\[\](),;]")
+_EXACT = 1e-12  # a matrix this close to a rotation is one to rounding: --fix leaves it
+_DIGITS = 9  # significant digits of the matrix and translation (six digits can miss 1e-6)
+_CHUNK = 4096  # characters of standard input read at a time
+_LONGEST = 100  # characters in the longest word of standard input that can be a number
 _EXAMPLE = "posekit show rotx 30 --deg"
 
 
@@ -64,6 +73,7 @@ class _Options:
     deg: bool
     order: str
     fix: bool
+    atol: float = ATOL
 
     @property
     def unit(self) -> str:
@@ -95,24 +105,57 @@ def _quat(v: list[float], o: _Options, notes: list[str]) -> FloatArray:
     return q2tr(v)
 
 
-def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
+def _layout(values: list[float]) -> FloatArray:
+    """The 4x4 transform of 9 (R), 12 ([R t], 3x4) or 16 (T) numbers read row by row."""
     rows = len(values) // 4 if len(values) > 9 else 3
-    m = np.array(values).reshape(rows, -1)
     T = np.eye(4)
-    T[:rows, : m.shape[1]] = m
-    R = T[:3, :3]
+    T[:rows, : len(values) // rows] = np.array(values).reshape(rows, -1)
+    return T
+
+
+def _problems(T: FloatArray, o: _Options) -> tuple[list[str], bool]:
+    """What keeps T from being a pose within ``o.atol``, and whether --fix may repair it."""
+    err, det = (float(x) for x in rotation_error(T[:3, :3]))
+    bottom = float(np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max())
     problems = []
-    if not isrot(R):
-        err, det = (float(x) for x in rotation_error(R))
+    if not (err <= o.atol and det > 0.0):
         problems.append(f"not a rotation: max |R^T R - I| = {err:.3g}, det = {det:.6g}")
-    if np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max() > 1e-10:
+    if bottom > o.atol:
         problems.append(f"bottom row is ({', '.join(_num(x) for x in T[3])}), not (0, 0, 0, 1)")
-    if not problems:
+    return problems, err <= FIX_LIMIT and det > 0.0 and bottom <= FIX_LIMIT
+
+
+def _kitti_hint(values: list[float], o: _Options) -> str:
+    """A hint when 12 numbers look like R (row by row) followed by t."""
+    if len(values) == 12 and isrot(np.array(values[:9]).reshape(3, 3), o.atol):
+        return (
+            "; the first 9 numbers form a rotation, but 12 numbers are read as [R t] row by "
+            "row (r11 r12 r13 t1 r21 ... t3, KITTI's 3x4), not as R then t"
+        )
+    return ""
+
+
+def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
+    T = _layout(values)
+    problems, fixable = _problems(T, o)
+    if not problems and not (o.fix and float(rotation_error(T[:3, :3])[0]) > _EXACT):
+        T[3] = (0.0, 0.0, 0.0, 1.0)  # within atol of it
         return T
+    what = "; ".join(problems)
     if not o.fix:
-        raise CliError(f"matrix: {'; '.join(problems)} (use --fix for the nearest rotation)")
-    notes.append(f"matrix: {'; '.join(problems)}; replaced by the nearest rotation (--fix)")
-    return trnorm(T)
+        hint = _kitti_hint(values, o)
+        raise CliError(f"matrix: {what} (use --fix for the nearest rotation, or --atol){hint}")
+    if not fixable:
+        raise CliError(
+            f"matrix: {what}; --fix takes the nearest rotation only of a matrix within "
+            f"{FIX_LIMIT:g} of one (max |R^T R - I|, and the bottom row) with det > 0: "
+            "a reflection or a matrix this far off is not a rotation with errors"
+            + _kitti_hint(values, o)
+        )
+    fixed = trnorm(T)
+    moved = float(np.abs(fixed - T).max())
+    notes.append(f"matrix: fixed: moved by {moved:.2g} to the nearest rotation (--fix)")
+    return fixed
 
 
 _TERMS = {
@@ -140,8 +183,9 @@ _TERMS = {
             lambda v, o, n: oa2tr(v[:3], v[3:]),
         ),
         _Term(
-            "matrix m11 m12 ... row by row, or matrix -",
-            "9, 12 or 16 numbers (R, [R t] or T), or from standard input",
+            "matrix m11 m12 ... row by row (12 numbers: [R t], KITTI's 3x4), or matrix -",
+            "9, 12 or 16 numbers row by row: R, [R t] (3x4, r11 r12 r13 t1 r21 ... t3, "
+            "as KITTI) or T; - reads them from standard input",
             _matrix,
             (9, 12, 16),
         ),
@@ -165,7 +209,7 @@ def _number(token: str) -> float | None:
         return None
 
 
-def _needs(term: _Term, got: int) -> NoReturn:
+def _needs(term: _Term, got: int | str) -> NoReturn:
     counts = term.counts or (term.count,)
     n = ", ".join(map(str, counts[:-1])) + " or " if len(counts) > 1 else ""
     what = "number" if counts == (1,) else "numbers"
@@ -192,25 +236,54 @@ def _run(tokens: list[str], i: int) -> list[str]:
     return tokens[i:j]
 
 
-def _stdin_tokens() -> list[str]:
+def _stdin_words(limit: int) -> list[str]:
+    """The first ``limit`` words of standard input (fewer if it has fewer), read in chunks.
+
+    Reading stops once it has ``limit`` words, so memory stays bounded whatever the size of
+    the input; a word longer than any number is refused.
+    """
     if sys.stdin is None:
         raise CliError("matrix -: there is no standard input to read")
+    words: list[str] = []
+    rest = ""
     try:
-        text = sys.stdin.read()
+        while len(words) < limit:
+            chunk = sys.stdin.read(_CHUNK)
+            text = _SEPARATORS.sub(" ", rest + chunk)
+            parts = text.split()
+            rest = parts.pop() if chunk and parts and not text[-1].isspace() else ""
+            if len(rest) > _LONGEST:
+                raise CliError(f"matrix -: expected a number, got {_shown(rest)}")
+            words += parts[: limit - len(words)]
+            if not chunk:
+                break
     except (OSError, ValueError) as exc:
         raise CliError(f"matrix -: cannot read standard input ({exc})") from None
-    tokens = _SEPARATORS.sub(" ", text).split()
-    if not tokens:
-        raise CliError(f"matrix -: standard input is empty ({_TERMS['matrix'].usage})")
-    return tokens
+    return words
+
+
+def _stdin_tokens(term: _Term) -> list[str]:
+    """The words of ``matrix -``, at most one more than the most numbers a matrix has.
+
+    A leading ``matrix``, as in the command's own output, is skipped.
+    """
+    most = max(term.counts)
+    words = _stdin_words(most + 2)
+    if words and words[0].lower() == "matrix":
+        words = words[1:]
+    if not words:
+        raise CliError(f"matrix -: standard input is empty ({term.usage})")
+    return words[: most + 1]
 
 
 def _take(term: _Term, tokens: list[str], i: int) -> tuple[list[float], int]:
     """The numbers of the term at ``tokens[i - 1]``, and the index after them."""
     if term.counts:
         stdin = i < len(tokens) and tokens[i] == "-"
-        words = _stdin_tokens() if stdin else _run(tokens, i)
+        words = _stdin_tokens(term) if stdin else _run(tokens, i)
         values = _numbers(term, words, "matrix -" if stdin else "matrix")
+        if len(values) > max(term.counts):
+            _needs(term, f"more than {max(term.counts)}")
         if len(values) not in term.counts:
             _needs(term, len(values))
         return values, i + (1 if stdin else len(words))
@@ -268,17 +341,17 @@ def _echo(chain: _Chain, o: _Options) -> str:
             parts.append(f"matrix({len(values)} numbers)")
         else:
             extra = f"; {o.order}" if term.name == "rpy" else ""
-            parts.append(f"{term.name}({', '.join(_num(v, 12) for v in values)}{extra})")
+            parts.append(f"{term.name}({', '.join(_num(v, 12, noise=0.0) for v in values)}{extra})")
     return " * ".join(parts)
 
 
 # -- reporting -------------------------------------------------------------------------------
 
 
-def _num(x: float, digits: int = 6) -> str:
-    """``x`` to ``digits`` significant digits; at 6, rounding noise below 1e-14 prints as 0."""
+def _num(x: float, digits: int = 6, noise: float = 1e-14) -> str:
+    """``x`` to ``digits`` significant digits; rounding noise below ``noise`` prints as 0."""
     v = float(x) + 0.0
-    return "0" if digits == 6 and abs(v) < 1e-14 else f"{v:.{digits}g}"
+    return "0" if abs(v) < noise else f"{v:.{digits}g}"
 
 
 def _distance(d: float, o: _Options) -> str:
@@ -328,9 +401,22 @@ def _notes(T: FloatArray, o: _Options) -> list[str]:
     return notes
 
 
+def _readable(T: FloatArray, o: _Options, notes: list[str]) -> FloatArray:
+    """T, or its nearest pose when --atol let in a rotation the readers would refuse."""
+    if isrot(T[:3, :3], ATOL):
+        return T
+    err = float(rotation_error(T[:3, :3])[0])
+    notes.append(
+        f"matrix: max |R^T R - I| = {err:.2g} is within --atol {o.atol:g} but not {ATOL:g}: "
+        "the angles and the quaternion are those of the nearest rotation"
+    )
+    return trnorm(T)
+
+
 def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict[str, Any]:
     """Every representation of T, as JSON-ready values."""
     unit = o.unit
+    matrix, T = T, _readable(T, o, notes)
     angle, axis = tr2angvec(T, unit=unit)
     q = r2q(T)
 
@@ -340,8 +426,8 @@ def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict
     return {
         "pose": _echo(chain, o),
         "units": {"angle": unit},
-        "matrix": floats(T),
-        "translation": floats(T[:3, 3]),
+        "matrix": floats(matrix),
+        "translation": floats(matrix[:3, 3]),
         "eul": floats(tr2eul(T, unit=unit)),
         "eul_flip": floats(tr2eul(T, flip=True, unit=unit)),
         "rpy_xyz": floats(tr2rpy(T, order="xyz", unit=unit)),
@@ -355,7 +441,6 @@ def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict
 
 
 _ROWS = (
-    ("translation", "translation", "x y z"),
     ("eul", "eul", "phi theta psi: Rz(phi) Ry(theta) Rz(psi)"),
     ("eul_flip", "eul (flip)", "the other solution, theta <= 0"),
     ("rpy_xyz", "rpy xyz", "roll pitch yaw: Rx(roll) Ry(pitch) Rz(yaw)"),
@@ -366,25 +451,29 @@ _ROWS = (
 )
 
 
-def _cells(values: Sequence[float]) -> str:
-    return "".join(f"{_num(v):>12}" for v in values)
-
-
 def _text(r: dict[str, Any]) -> str:
+    """The report as aligned columns: every number right-aligned in one width, a space apart."""
     unit = r["units"]["angle"]
-    lines = [
-        f"{'pose':<12}{r['pose']}",
-        f"{'angles':<12}{'degrees' if unit == 'deg' else 'radians'}",
+    av = r["angvec"]
+    rows: list[tuple[str, list[str], str]] = [
+        ("matrix" if k == 0 else "", [_num(v, _DIGITS) for v in row], "")
+        for k, row in enumerate(r["matrix"])
     ]
-    for k, row in enumerate(r["matrix"]):
-        lines.append(f"{'matrix' if k == 0 else '':<12}{_cells(row)}")
+    rows.append(("translation", [_num(v, _DIGITS) for v in r["translation"]], "x y z"))
     for key, label, legend in _ROWS:
-        lines.append(f"{label:<12}{_cells(r[key])}    ({legend})")
+        rows.append((label, [_num(v) for v in r[key]], legend))
         if key == "rpy_zyx":
-            av = r["angvec"]
-            cells = _cells([av["angle"], *av["axis"]])
-            lines.append(f"{'angvec':<12}{cells}    (theta, unit axis x y z)")
-    lines += [f"{'note' if k == 0 else '':<12}{n}" for k, n in enumerate(r["notes"])]
+            cells = [_num(v) for v in (av["angle"], *av["axis"])]
+            rows.append(("angvec", cells, "theta, unit axis x y z"))
+    width = max(11, *(len(c) for _, cells, _ in rows for c in cells))
+    lines = [
+        f"{'pose':<11} {r['pose']}",
+        f"{'angles':<11} {'degrees' if unit == 'deg' else 'radians'}",
+    ]
+    for label, cells, legend in rows:
+        line = f"{label:<11} " + " ".join(c.rjust(width) for c in cells)
+        lines.append(f"{line}    ({legend})" if legend else line)
+    lines += [f"{'note' if k == 0 else '':<11} {n}" for k, n in enumerate(r["notes"])]
     return "\n".join(lines)
 
 
@@ -398,38 +487,82 @@ def _json(r: dict[str, Any]) -> str:
 # -- pictures --------------------------------------------------------------------------------
 
 
-def _axes() -> Any:
+def _figure_suffixes() -> tuple[str, ...]:
+    """The file suffixes matplotlib writes (``.png``, ``.pdf``, ``.svg``, ...)."""
     try:
         from matplotlib.figure import Figure
     except ImportError:
         raise _EnvironmentProblem(
             "--plot and --animate need matplotlib: pip install 'posekit[plot]'"
         ) from None
+    return tuple(f".{s}" for s in Figure().canvas.get_supported_filetypes())
+
+
+def _picture_path(option: str, path: str | None) -> str | None:
+    """``path`` when it names a file whose suffix says a format ``option`` writes."""
+    if path is None:
+        return None
+    example = "pose.png" if option == "--plot" else "pose.gif"
+    if not path.strip():
+        raise CliError(f"{option}: expected a file name such as {example}, got {path!r}")
+    if os.path.isdir(path):
+        raise CliError(
+            f"{option}: {path!r} is a directory; expected a file name such as "
+            f"{os.path.join(path, example)!r}"
+        )
+    suffixes = _figure_suffixes() if option == "--plot" else MOVIE_SUFFIXES
+    suffix = os.path.splitext(path)[1]
+    if suffix.lower() not in suffixes:
+        got = f"suffix {suffix!r}" if suffix else "no suffix"
+        raise CliError(
+            f"{option}: expected a file name ending in one of {' '.join(suffixes)}, "
+            f"got {path!r} ({got})"
+        )
+    return path
+
+
+def _axes(T: FloatArray, title: str) -> tuple[Any, float]:
+    """3D axes with the world frame drawn, and the axis length for the scene {0} and T."""
+    from matplotlib.figure import Figure
+
     ax = Figure(figsize=(5, 5)).add_subplot(projection="3d")
     for axis in "xyz":
         getattr(ax, f"set_{axis}label")(axis)
-    trplot(np.eye(4), style="line", color="0.6", ax=ax)
-    return ax
+    length = default_length(np.stack((np.eye(4), T)))
+    trplot(np.eye(4), style="line", color="0.6", ax=ax, length=length)
+    ax.set_title(title if len(title) <= 60 else title[:57] + "...", fontsize=10)
+    return ax, length
 
 
-def _pictures(T: FloatArray, plot: str | None, animate: str | None) -> None:
-    """Draw T to ``plot`` and animate it to ``animate``; failures become one-line messages."""
+def _pictures(T: FloatArray, plot: str | None, animate: str | None, title: str) -> None:
+    """Draw T to ``plot`` and animate it to ``animate``, saying what was written."""
     for option, path in (("--plot", plot), ("--animate", animate)):
         if path is None:
             continue
         try:
-            ax = _axes()
+            ax, length = _axes(T, title)
             if option == "--plot":
-                trplot(T, frame="T", style="rgb", ax=ax)
-                ax.figure.savefig(path)
+                trplot(T, frame="T", style="rgb", ax=ax, length=length)
+                suffix = os.path.splitext(path)[1][1:].lower()
+                ax.figure.savefig(path, format=suffix)
             else:
-                tranimate(T, nframes=30, fps=15, movie=path, ax=ax, frame="T", style="rgb", dpi=80)
+                tranimate(
+                    T,
+                    nframes=30,
+                    fps=15,
+                    movie=path,
+                    ax=ax,
+                    frame="T",
+                    style="rgb",
+                    dpi=80,
+                    length=length,
+                )
         except OSError as exc:
             raise _EnvironmentProblem(f"{option}: cannot write {path!r} ({exc})") from None
         except RuntimeError as exc:
             raise _EnvironmentProblem(f"{option}: {exc}") from None
-        except (ValueError, TypeError) as exc:
-            raise CliError(f"{option}: {exc}") from None
+        what = "picture" if option == "--plot" else "animation"
+        print(f"posekit: wrote {path} ({what})", file=sys.stderr)
 
 
 # -- the command -----------------------------------------------------------------------------
@@ -450,13 +583,22 @@ example:
   {_EXAMPLE}
 """
 
-_VALUED = ("--order", "--plot", "--animate")
+_VALUED = ("--order", "--atol", "--plot", "--animate")
 _FLAGS = (
     ("--deg", "angles in degrees, in and out"),
     ("--json", "print JSON"),
-    ("--fix", "replace a matrix that is not a rotation by the nearest one"),
+    (
+        "--fix",
+        "replace a matrix by the nearest rotation and say how far it moved; refused for a "
+        f"matrix farther than {FIX_LIMIT:g} from one (max |R^T R - I|) or with det <= 0",
+    ),
 )
 _ORDER_HELP = "axis order of rpy terms: xyz = Rx Ry Rz (default), zyx = Rz Ry Rx"
+_ATOL_HELP = (
+    "tolerance of matrix terms: a rotation when max |R^T R - I| <= ATOL and det > 0, and "
+    f"a bottom row within ATOL of (0 0 0 1) (default {ATOL:g})"
+)
+_PLOT_HELP = "draw the frame to an image file; the suffix gives the format (.png, .pdf, .svg, ...)"
 _ANIMATE_HELP = "animate from the identity to the pose (.gif or .mp4)"
 
 
@@ -468,8 +610,15 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _terms_help() -> str:
+    import textwrap
+
     rows = [
-        f"  {t.usage if not t.counts else 'matrix m11 ... | matrix -':<28}{t.help}"
+        textwrap.fill(
+            f"{t.usage if not t.counts else 'matrix m11 ... | matrix -':<28}{t.help}",
+            width=80,
+            initial_indent="  ",
+            subsequent_indent=" " * 30,
+        )
         for t in _TERMS.values()
     ]
     return (
@@ -494,7 +643,8 @@ def _show_parser() -> _Parser:
     for flag, text in _FLAGS:
         p.add_argument(flag, action="store_true", help=text)
     p.add_argument("--order", choices=("xyz", "zyx"), default="xyz", help=_ORDER_HELP)
-    p.add_argument("--plot", metavar="FILE.png", help="draw the frame to an image file")
+    p.add_argument("--atol", default=str(ATOL), help=_ATOL_HELP)
+    p.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
     p.add_argument("--animate", metavar="FILE.gif", help=_ANIMATE_HELP)
     return p
 
@@ -523,7 +673,9 @@ def _split(argv: list[str]) -> tuple[list[str], list[str]]:
 def _show(argv: list[str]) -> int:
     options, tokens = _split(argv)
     args = _show_parser().parse_args(options)
-    o = _Options(deg=args.deg, order=args.order, fix=args.fix)
+    o = _Options(deg=args.deg, order=args.order, fix=args.fix, atol=_tolerance(args.atol))
+    plot = _picture_path("--plot", args.plot)
+    animate = _picture_path("--animate", args.animate)
     chain = _parse(tokens)
     notes: list[str] = []
     T = _evaluate(chain, o, notes)
@@ -532,8 +684,15 @@ def _show(argv: list[str]) -> int:
         print(_json(report))
     else:
         print(_text(report))
-    _pictures(T, args.plot, args.animate)
+    _pictures(T, plot, animate, report["pose"])
     return 0
+
+
+def _tolerance(text: str) -> float:
+    v = _number(text)
+    if v is None or not (math.isfinite(v) and v >= 0.0):
+        raise CliError(f"--atol: expected a finite number >= 0, got {_shown(text)}")
+    return v
 
 
 def _version() -> str:
