@@ -43,7 +43,7 @@ ORDER = [
     "se3",
     "twist",
 ]
-TOP = {"plot": 100, "cli": 101, "__main__": 102, "__init__": 103}
+TOP = {"plot": 100, "_cli_report": 100.5, "cli": 101, "__main__": 102, "__init__": 103}
 THIRD_PARTY_OK = {
     "numpy",
     "__future__",

@@ -11,6 +11,14 @@ The output gives the matrix, the translation, ZYZ Euler angles (both solutions),
 orders, angle and axis, the rotation vector and the unit quaternion in both layouts, with a
 note where the pose is at or near a singularity of a representation.
 
+A ``matrix`` takes 9 (R), 12 ([R t] row by row, KITTI's 3x4) or 16 numbers (T) and must be
+a rotation within ``--atol`` (default :data:`ATOL`); ``--fix`` takes the nearest rotation of
+one within :data:`FIX_LIMIT` of SO(3) and says how far it moved. The matrix is printed to
+nine significant digits, so the printout read back by ``matrix -`` is the same pose.
+``matrix -`` reads standard input in chunks and stops after 17 numbers, in bounded memory.
+``--plot FILE`` and ``--animate FILE`` write exactly ``FILE``, in the format of its suffix,
+and say so in one line on standard error (``posekit: wrote FILE (picture)``).
+
 Exit status: 0 on success, 2 for bad input (with a one-line message on standard error that
 names the problem and the term's usage), 1 when a file cannot be written or a plotting
 requirement (matplotlib, ffmpeg) is missing. Nothing read is evaluated as code: numbers are
@@ -30,31 +38,24 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from ._checks import FloatArray, unit_factor
-from .core.angvec import angvec2tr, tr2angvec
-from .core.euler import eul2tr, lock_tol, tr2eul
-from .core.lie import trlog
-from .core.quaternions import q2tr, q2xyzw, qnorm, r2q
+from ._checks import FloatArray
+from ._cli_report import ATOL, NEAR, as_json, num, report, text
+from .core.angvec import angvec2tr
+from .core.euler import eul2tr
+from .core.quaternions import q2tr, qnorm
 from .core.rotations import isrot, rotation_error, trnorm
-from .core.rpy import rpy2tr, tr2rpy
-from .core.transforms import t2r, transl, trotx, troty, trotz
+from .core.rpy import rpy2tr
+from .core.transforms import transl, trotx, troty, trotz
 from .core.twovec import oa2tr
 from .plot import MOVIE_SUFFIXES, default_length, tranimate, trplot
 
 __all__ = ["ATOL", "FIX_LIMIT", "NEAR", "main"]
 
-#: A representation is reported "near" a singularity within this many radians of it.
-NEAR = 1e-6
-#: Default of ``--atol``: a ``matrix`` is a rotation when ``|RᵀR - I| <= ATOL`` elementwise
-#: and ``det R > 0``, the library's default tolerance for float64 (six-digit printouts pass).
-ATOL = 1e-6
 #: ``--fix`` takes the nearest rotation only of a matrix within this of SO(3) (max |RᵀR - I|).
 FIX_LIMIT = 0.1
 
-_AT = lock_tol(np.float64)
 _SEPARATORS = re.compile(r"[\[\](),;]")
 _EXACT = 1e-12  # a matrix this close to a rotation is one to rounding: --fix leaves it
-_DIGITS = 9  # significant digits of the matrix and translation (six digits can miss 1e-6)
 _CHUNK = 4096  # characters of standard input read at a time
 _LONGEST = 100  # characters in the longest word of standard input that can be a number
 _EXAMPLE = "posekit show rotx 30 --deg"
@@ -101,7 +102,7 @@ class _Term:
 def _quat(v: list[float], o: _Options, notes: list[str]) -> FloatArray:
     n = float(qnorm(v))
     if n != 0.0 and abs(n - 1.0) > 1e-10:
-        notes.append(f"quat: normalised (its norm was {_num(n) if n < math.inf else '> 1e308'})")
+        notes.append(f"quat: normalised (its norm was {num(n) if n < math.inf else '> 1e308'})")
     return q2tr(v)
 
 
@@ -121,7 +122,7 @@ def _problems(T: FloatArray, o: _Options) -> tuple[list[str], bool]:
     if not (err <= o.atol and det > 0.0):
         problems.append(f"not a rotation: max |R^T R - I| = {err:.3g}, det = {det:.6g}")
     if bottom > o.atol:
-        problems.append(f"bottom row is ({', '.join(_num(x) for x in T[3])}), not (0, 0, 0, 1)")
+        problems.append(f"bottom row is ({', '.join(num(x) for x in T[3])}), not (0, 0, 0, 1)")
     return problems, err <= FIX_LIMIT and det > 0.0 and bottom <= FIX_LIMIT
 
 
@@ -341,147 +342,8 @@ def _echo(chain: _Chain, o: _Options) -> str:
             parts.append(f"matrix({len(values)} numbers)")
         else:
             extra = f"; {o.order}" if term.name == "rpy" else ""
-            parts.append(f"{term.name}({', '.join(_num(v, 12, noise=0.0) for v in values)}{extra})")
+            parts.append(f"{term.name}({', '.join(num(v, 12, noise=0.0) for v in values)}{extra})")
     return " * ".join(parts)
-
-
-# -- reporting -------------------------------------------------------------------------------
-
-
-def _num(x: float, digits: int = 6, noise: float = 1e-14) -> str:
-    """``x`` to ``digits`` significant digits; rounding noise below ``noise`` prints as 0."""
-    v = float(x) + 0.0
-    return "0" if abs(v) < noise else f"{v:.{digits}g}"
-
-
-def _distance(d: float, o: _Options) -> str:
-    return f"{_num(d / unit_factor(o.unit))} {o.unit}"
-
-
-def _lock_note(label: str, d: float, at: str, what: str, o: _Options) -> list[str]:
-    """The note for ``label`` at distance ``d`` (rad) from gimbal lock at ``at``."""
-    outer = "phi and psi" if label == "eul" else "roll and yaw"
-    if d <= _AT:
-        return [f"{label}: at gimbal lock ({at}): {what}; {outer.split()[0]} = 0"]
-    if d <= NEAR:
-        return [
-            f"{label}: near gimbal lock, {_distance(d, o)} from {at}: {outer} are ill-conditioned"
-        ]
-    return []
-
-
-def _notes(T: FloatArray, o: _Options) -> list[str]:
-    """Where the pose is at or near a singularity of a representation."""
-    theta = abs(float(tr2eul(T)[1]))
-    at = "theta = 0" if theta <= math.pi / 2 else "theta = 180 deg"
-    what = "only phi + psi" if theta <= math.pi / 2 else "only phi - psi"
-    notes = _lock_note("eul", min(theta, math.pi - theta), at, f"{what} is determined", o)
-    for order in ("xyz", "zyx"):
-        pitch = float(tr2rpy(T, order=order)[1])
-        at = f"pitch = {'+' if pitch > 0 else '-'}90 deg"
-        what = "only a combination of roll and yaw is determined"
-        notes += _lock_note(f"rpy {order}", math.pi / 2 - abs(pitch), at, what, o)
-    angle = float(tr2angvec(T)[0])
-    if angle == 0.0:
-        notes.append("angvec: the identity: the axis is undetermined (given as 0 0 0)")
-    elif angle <= NEAR:
-        notes.append(
-            f"angvec: near the identity (angle {_distance(angle, o)}): the axis is ill-conditioned"
-        )
-    if math.pi - angle <= _AT:
-        notes.append(
-            "angvec: at 180 deg: the axis sign is arbitrary (n and -n give the same rotation), "
-            "and so is the quaternion's (s = 0)"
-        )
-    elif math.pi - angle <= NEAR:
-        notes.append(
-            f"angvec: near 180 deg ({_distance(math.pi - angle, o)} from it): nearby poses "
-            "have the opposite axis"
-        )
-    return notes
-
-
-def _readable(T: FloatArray, o: _Options, notes: list[str]) -> FloatArray:
-    """T, or its nearest pose when --atol let in a rotation the readers would refuse."""
-    if isrot(T[:3, :3], ATOL):
-        return T
-    err = float(rotation_error(T[:3, :3])[0])
-    notes.append(
-        f"matrix: max |R^T R - I| = {err:.2g} is within --atol {o.atol:g} but not {ATOL:g}: "
-        "the angles and the quaternion are those of the nearest rotation"
-    )
-    return trnorm(T)
-
-
-def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict[str, Any]:
-    """Every representation of T, as JSON-ready values."""
-    unit = o.unit
-    matrix, T = T, _readable(T, o, notes)
-    angle, axis = tr2angvec(T, unit=unit)
-    q = r2q(T)
-
-    def floats(a: Any) -> Any:
-        return (np.asarray(a, dtype=float) + 0.0).tolist()
-
-    return {
-        "pose": _echo(chain, o),
-        "units": {"angle": unit},
-        "matrix": floats(matrix),
-        "translation": floats(matrix[:3, 3]),
-        "eul": floats(tr2eul(T, unit=unit)),
-        "eul_flip": floats(tr2eul(T, flip=True, unit=unit)),
-        "rpy_xyz": floats(tr2rpy(T, order="xyz", unit=unit)),
-        "rpy_zyx": floats(tr2rpy(T, order="zyx", unit=unit)),
-        "angvec": {"angle": floats(angle), "axis": floats(axis)},
-        "rotvec": floats(trlog(t2r(T), twist=True) / unit_factor(unit)),
-        "quat_sxyz": floats(q),
-        "quat_xyzw": floats(q2xyzw(q)),
-        "notes": notes + _notes(T, o),
-    }
-
-
-_ROWS = (
-    ("eul", "eul", "phi theta psi: Rz(phi) Ry(theta) Rz(psi)"),
-    ("eul_flip", "eul (flip)", "the other solution, theta <= 0"),
-    ("rpy_xyz", "rpy xyz", "roll pitch yaw: Rx(roll) Ry(pitch) Rz(yaw)"),
-    ("rpy_zyx", "rpy zyx", "roll pitch yaw: Rz(yaw) Ry(pitch) Rx(roll)"),
-    ("rotvec", "rotvec", "theta * axis"),
-    ("quat_sxyz", "quat sxyz", "s x y z"),
-    ("quat_xyzw", "quat xyzw", "x y z s"),
-)
-
-
-def _text(r: dict[str, Any]) -> str:
-    """The report as aligned columns: every number right-aligned in one width, a space apart."""
-    unit = r["units"]["angle"]
-    av = r["angvec"]
-    rows: list[tuple[str, list[str], str]] = [
-        ("matrix" if k == 0 else "", [_num(v, _DIGITS) for v in row], "")
-        for k, row in enumerate(r["matrix"])
-    ]
-    rows.append(("translation", [_num(v, _DIGITS) for v in r["translation"]], "x y z"))
-    for key, label, legend in _ROWS:
-        rows.append((label, [_num(v) for v in r[key]], legend))
-        if key == "rpy_zyx":
-            cells = [_num(v) for v in (av["angle"], *av["axis"])]
-            rows.append(("angvec", cells, "theta, unit axis x y z"))
-    width = max(11, *(len(c) for _, cells, _ in rows for c in cells))
-    lines = [
-        f"{'pose':<11} {r['pose']}",
-        f"{'angles':<11} {'degrees' if unit == 'deg' else 'radians'}",
-    ]
-    for label, cells, legend in rows:
-        line = f"{label:<11} " + " ".join(c.rjust(width) for c in cells)
-        lines.append(f"{line}    ({legend})" if legend else line)
-    lines += [f"{'note' if k == 0 else '':<11} {n}" for k, n in enumerate(r["notes"])]
-    return "\n".join(lines)
-
-
-def _json(r: dict[str, Any]) -> str:
-    """JSON with one key per line and each value on its line."""
-    import json
-
-    return "{\n" + ",\n".join(f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in r.items()) + "\n}"
 
 
 # -- pictures --------------------------------------------------------------------------------
@@ -640,8 +502,8 @@ def _show_parser() -> _Parser:
         allow_abbrev=False,
     )
     p.add_argument("terms", nargs="*", metavar="TERM", help="the pose, a chain of terms")
-    for flag, text in _FLAGS:
-        p.add_argument(flag, action="store_true", help=text)
+    for flag, explained in _FLAGS:
+        p.add_argument(flag, action="store_true", help=explained)
     p.add_argument("--order", choices=("xyz", "zyx"), default="xyz", help=_ORDER_HELP)
     p.add_argument("--atol", default=str(ATOL), help=_ATOL_HELP)
     p.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
@@ -679,12 +541,9 @@ def _show(argv: list[str]) -> int:
     chain = _parse(tokens)
     notes: list[str] = []
     T = _evaluate(chain, o, notes)
-    report = _report(T, chain, o, notes)
-    if args.json:
-        print(_json(report))
-    else:
-        print(_text(report))
-    _pictures(T, plot, animate, report["pose"])
+    r = report(T, _echo(chain, o), o.unit, o.atol, notes)
+    print(as_json(r) if args.json else text(r))
+    _pictures(T, plot, animate, r["pose"])
     return 0
 
 
