@@ -721,6 +721,8 @@ WORDS = [
     "xyz",
     "zyx",
     "--order=zyx",
+    "--atol",
+    "1e-3",
     "-h",
     "show",
     "nan",
