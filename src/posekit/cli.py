@@ -11,6 +11,14 @@ The output gives the matrix, the translation, ZYZ Euler angles (both solutions),
 orders, angle and axis, the rotation vector and the unit quaternion in both layouts, with a
 note where the pose is at or near a singularity of a representation.
 
+A ``matrix`` takes 9 (R), 12 ([R t] row by row, KITTI's 3x4) or 16 numbers (T) and must be
+a rotation within ``--atol`` (default :data:`ATOL`); ``--fix`` takes the nearest rotation of
+one within :data:`FIX_LIMIT` of SO(3) and says how far it moved. The matrix is printed to
+nine significant digits, so the printout read back by ``matrix -`` is the same pose.
+``matrix -`` reads standard input in chunks and stops after 17 numbers, in bounded memory.
+``--plot FILE`` and ``--animate FILE`` write exactly ``FILE``, in the format of its suffix,
+and say so in one line on standard error (``posekit: wrote FILE (picture)``).
+
 Exit status: 0 on success, 2 for bad input (with a one-line message on standard error that
 names the problem and the term's usage), 1 when a file cannot be written or a plotting
 requirement (matplotlib, ffmpeg) is missing. Nothing read is evaluated as code: numbers are
@@ -30,24 +38,26 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from ._checks import FloatArray, unit_factor
-from .core.angvec import angvec2tr, tr2angvec
-from .core.euler import eul2tr, lock_tol, tr2eul
-from .core.lie import trlog
-from .core.quaternions import q2tr, q2xyzw, qnorm, r2q
+from ._checks import FloatArray
+from ._cli_report import ATOL, NEAR, as_json, num, report, text
+from .core.angvec import angvec2tr
+from .core.euler import eul2tr
+from .core.quaternions import q2tr, qnorm
 from .core.rotations import isrot, rotation_error, trnorm
-from .core.rpy import rpy2tr, tr2rpy
-from .core.transforms import t2r, transl, trotx, troty, trotz
+from .core.rpy import rpy2tr
+from .core.transforms import transl, trotx, troty, trotz
 from .core.twovec import oa2tr
-from .plot import tranimate, trplot
+from .plot import MOVIE_SUFFIXES, default_length, tranimate, trplot
 
-__all__ = ["NEAR", "main"]
+__all__ = ["ATOL", "FIX_LIMIT", "NEAR", "main"]
 
-#: A representation is reported "near" a singularity within this many radians of it.
-NEAR = 1e-6
+#: ``--fix`` takes the nearest rotation only of a matrix within this of SO(3) (max |RᵀR - I|).
+FIX_LIMIT = 0.1
 
-_AT = lock_tol(np.float64)
 _SEPARATORS = re.compile(r"[\[\](),;]")
+_EXACT = 1e-12  # a matrix this close to a rotation is one to rounding: --fix leaves it
+_CHUNK = 4096  # characters of standard input read at a time
+_LONGEST = 100  # characters in the longest word of standard input that can be a number
 _EXAMPLE = "posekit show rotx 30 --deg"
 
 
@@ -64,6 +74,7 @@ class _Options:
     deg: bool
     order: str
     fix: bool
+    atol: float = ATOL
 
     @property
     def unit(self) -> str:
@@ -91,28 +102,61 @@ class _Term:
 def _quat(v: list[float], o: _Options, notes: list[str]) -> FloatArray:
     n = float(qnorm(v))
     if n != 0.0 and abs(n - 1.0) > 1e-10:
-        notes.append(f"quat: normalised (its norm was {_num(n) if n < math.inf else '> 1e308'})")
+        notes.append(f"quat: normalised (its norm was {num(n) if n < math.inf else '> 1e308'})")
     return q2tr(v)
 
 
-def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
+def _layout(values: list[float]) -> FloatArray:
+    """The 4x4 transform of 9 (R), 12 ([R t], 3x4) or 16 (T) numbers read row by row."""
     rows = len(values) // 4 if len(values) > 9 else 3
-    m = np.array(values).reshape(rows, -1)
     T = np.eye(4)
-    T[:rows, : m.shape[1]] = m
-    R = T[:3, :3]
+    T[:rows, : len(values) // rows] = np.array(values).reshape(rows, -1)
+    return T
+
+
+def _problems(T: FloatArray, o: _Options) -> tuple[list[str], bool]:
+    """What keeps T from being a pose within ``o.atol``, and whether --fix may repair it."""
+    err, det = (float(x) for x in rotation_error(T[:3, :3]))
+    bottom = float(np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max())
     problems = []
-    if not isrot(R):
-        err, det = (float(x) for x in rotation_error(R))
+    if not (err <= o.atol and det > 0.0):
         problems.append(f"not a rotation: max |R^T R - I| = {err:.3g}, det = {det:.6g}")
-    if np.abs(T[3] - (0.0, 0.0, 0.0, 1.0)).max() > 1e-10:
-        problems.append(f"bottom row is ({', '.join(_num(x) for x in T[3])}), not (0, 0, 0, 1)")
-    if not problems:
+    if bottom > o.atol:
+        problems.append(f"bottom row is ({', '.join(num(x) for x in T[3])}), not (0, 0, 0, 1)")
+    return problems, err <= FIX_LIMIT and det > 0.0 and bottom <= FIX_LIMIT
+
+
+def _kitti_hint(values: list[float], o: _Options) -> str:
+    """A hint when 12 numbers look like R (row by row) followed by t."""
+    if len(values) == 12 and isrot(np.array(values[:9]).reshape(3, 3), o.atol):
+        return (
+            "; the first 9 numbers form a rotation, but 12 numbers are read as [R t] row by "
+            "row (r11 r12 r13 t1 r21 ... t3, KITTI's 3x4), not as R then t"
+        )
+    return ""
+
+
+def _matrix(values: list[float], o: _Options, notes: list[str]) -> FloatArray:
+    T = _layout(values)
+    problems, fixable = _problems(T, o)
+    if not problems and not (o.fix and float(rotation_error(T[:3, :3])[0]) > _EXACT):
+        T[3] = (0.0, 0.0, 0.0, 1.0)  # within atol of it
         return T
+    what = "; ".join(problems)
     if not o.fix:
-        raise CliError(f"matrix: {'; '.join(problems)} (use --fix for the nearest rotation)")
-    notes.append(f"matrix: {'; '.join(problems)}; replaced by the nearest rotation (--fix)")
-    return trnorm(T)
+        hint = _kitti_hint(values, o)
+        raise CliError(f"matrix: {what} (use --fix for the nearest rotation, or --atol){hint}")
+    if not fixable:
+        raise CliError(
+            f"matrix: {what}; --fix takes the nearest rotation only of a matrix within "
+            f"{FIX_LIMIT:g} of one (max |R^T R - I|, and the bottom row) with det > 0: "
+            "a reflection or a matrix this far off is not a rotation with errors"
+            + _kitti_hint(values, o)
+        )
+    fixed = trnorm(T)
+    moved = float(np.abs(fixed - T).max())
+    notes.append(f"matrix: fixed: moved by {moved:.2g} to the nearest rotation (--fix)")
+    return fixed
 
 
 _TERMS = {
@@ -140,8 +184,9 @@ _TERMS = {
             lambda v, o, n: oa2tr(v[:3], v[3:]),
         ),
         _Term(
-            "matrix m11 m12 ... row by row, or matrix -",
-            "9, 12 or 16 numbers (R, [R t] or T), or from standard input",
+            "matrix m11 m12 ... row by row (12 numbers: [R t], KITTI's 3x4), or matrix -",
+            "9, 12 or 16 numbers row by row: R, [R t] (3x4, r11 r12 r13 t1 r21 ... t3, "
+            "as KITTI) or T; - reads them from standard input",
             _matrix,
             (9, 12, 16),
         ),
@@ -165,7 +210,7 @@ def _number(token: str) -> float | None:
         return None
 
 
-def _needs(term: _Term, got: int) -> NoReturn:
+def _needs(term: _Term, got: int | str) -> NoReturn:
     counts = term.counts or (term.count,)
     n = ", ".join(map(str, counts[:-1])) + " or " if len(counts) > 1 else ""
     what = "number" if counts == (1,) else "numbers"
@@ -192,25 +237,54 @@ def _run(tokens: list[str], i: int) -> list[str]:
     return tokens[i:j]
 
 
-def _stdin_tokens() -> list[str]:
+def _stdin_words(limit: int) -> list[str]:
+    """The first ``limit`` words of standard input (fewer if it has fewer), read in chunks.
+
+    Reading stops once it has ``limit`` words, so memory stays bounded whatever the size of
+    the input; a word longer than any number is refused.
+    """
     if sys.stdin is None:
         raise CliError("matrix -: there is no standard input to read")
+    words: list[str] = []
+    rest = ""
     try:
-        text = sys.stdin.read()
+        while len(words) < limit:
+            chunk = sys.stdin.read(_CHUNK)
+            text = _SEPARATORS.sub(" ", rest + chunk)
+            parts = text.split()
+            rest = parts.pop() if chunk and parts and not text[-1].isspace() else ""
+            if len(rest) > _LONGEST:
+                raise CliError(f"matrix -: expected a number, got {_shown(rest)}")
+            words += parts[: limit - len(words)]
+            if not chunk:
+                break
     except (OSError, ValueError) as exc:
         raise CliError(f"matrix -: cannot read standard input ({exc})") from None
-    tokens = _SEPARATORS.sub(" ", text).split()
-    if not tokens:
-        raise CliError(f"matrix -: standard input is empty ({_TERMS['matrix'].usage})")
-    return tokens
+    return words
+
+
+def _stdin_tokens(term: _Term) -> list[str]:
+    """The words of ``matrix -``, at most one more than the most numbers a matrix has.
+
+    A leading ``matrix``, as in the command's own output, is skipped.
+    """
+    most = max(term.counts)
+    words = _stdin_words(most + 2)
+    if words and words[0].lower() == "matrix":
+        words = words[1:]
+    if not words:
+        raise CliError(f"matrix -: standard input is empty ({term.usage})")
+    return words[: most + 1]
 
 
 def _take(term: _Term, tokens: list[str], i: int) -> tuple[list[float], int]:
     """The numbers of the term at ``tokens[i - 1]``, and the index after them."""
     if term.counts:
         stdin = i < len(tokens) and tokens[i] == "-"
-        words = _stdin_tokens() if stdin else _run(tokens, i)
+        words = _stdin_tokens(term) if stdin else _run(tokens, i)
         values = _numbers(term, words, "matrix -" if stdin else "matrix")
+        if len(values) > max(term.counts):
+            _needs(term, f"more than {max(term.counts)}")
         if len(values) not in term.counts:
             _needs(term, len(values))
         return values, i + (1 if stdin else len(words))
@@ -268,168 +342,89 @@ def _echo(chain: _Chain, o: _Options) -> str:
             parts.append(f"matrix({len(values)} numbers)")
         else:
             extra = f"; {o.order}" if term.name == "rpy" else ""
-            parts.append(f"{term.name}({', '.join(_num(v, 12) for v in values)}{extra})")
+            parts.append(f"{term.name}({', '.join(num(v, 12, noise=0.0) for v in values)}{extra})")
     return " * ".join(parts)
-
-
-# -- reporting -------------------------------------------------------------------------------
-
-
-def _num(x: float, digits: int = 6) -> str:
-    """``x`` to ``digits`` significant digits; at 6, rounding noise below 1e-14 prints as 0."""
-    v = float(x) + 0.0
-    return "0" if digits == 6 and abs(v) < 1e-14 else f"{v:.{digits}g}"
-
-
-def _distance(d: float, o: _Options) -> str:
-    return f"{_num(d / unit_factor(o.unit))} {o.unit}"
-
-
-def _lock_note(label: str, d: float, at: str, what: str, o: _Options) -> list[str]:
-    """The note for ``label`` at distance ``d`` (rad) from gimbal lock at ``at``."""
-    outer = "phi and psi" if label == "eul" else "roll and yaw"
-    if d <= _AT:
-        return [f"{label}: at gimbal lock ({at}): {what}; {outer.split()[0]} = 0"]
-    if d <= NEAR:
-        return [
-            f"{label}: near gimbal lock, {_distance(d, o)} from {at}: {outer} are ill-conditioned"
-        ]
-    return []
-
-
-def _notes(T: FloatArray, o: _Options) -> list[str]:
-    """Where the pose is at or near a singularity of a representation."""
-    theta = abs(float(tr2eul(T)[1]))
-    at = "theta = 0" if theta <= math.pi / 2 else "theta = 180 deg"
-    what = "only phi + psi" if theta <= math.pi / 2 else "only phi - psi"
-    notes = _lock_note("eul", min(theta, math.pi - theta), at, f"{what} is determined", o)
-    for order in ("xyz", "zyx"):
-        pitch = float(tr2rpy(T, order=order)[1])
-        at = f"pitch = {'+' if pitch > 0 else '-'}90 deg"
-        what = "only a combination of roll and yaw is determined"
-        notes += _lock_note(f"rpy {order}", math.pi / 2 - abs(pitch), at, what, o)
-    angle = float(tr2angvec(T)[0])
-    if angle == 0.0:
-        notes.append("angvec: the identity: the axis is undetermined (given as 0 0 0)")
-    elif angle <= NEAR:
-        notes.append(
-            f"angvec: near the identity (angle {_distance(angle, o)}): the axis is ill-conditioned"
-        )
-    if math.pi - angle <= _AT:
-        notes.append(
-            "angvec: at 180 deg: the axis sign is arbitrary (n and -n give the same rotation), "
-            "and so is the quaternion's (s = 0)"
-        )
-    elif math.pi - angle <= NEAR:
-        notes.append(
-            f"angvec: near 180 deg ({_distance(math.pi - angle, o)} from it): nearby poses "
-            "have the opposite axis"
-        )
-    return notes
-
-
-def _report(T: FloatArray, chain: _Chain, o: _Options, notes: list[str]) -> dict[str, Any]:
-    """Every representation of T, as JSON-ready values."""
-    unit = o.unit
-    angle, axis = tr2angvec(T, unit=unit)
-    q = r2q(T)
-
-    def floats(a: Any) -> Any:
-        return (np.asarray(a, dtype=float) + 0.0).tolist()
-
-    return {
-        "pose": _echo(chain, o),
-        "units": {"angle": unit},
-        "matrix": floats(T),
-        "translation": floats(T[:3, 3]),
-        "eul": floats(tr2eul(T, unit=unit)),
-        "eul_flip": floats(tr2eul(T, flip=True, unit=unit)),
-        "rpy_xyz": floats(tr2rpy(T, order="xyz", unit=unit)),
-        "rpy_zyx": floats(tr2rpy(T, order="zyx", unit=unit)),
-        "angvec": {"angle": floats(angle), "axis": floats(axis)},
-        "rotvec": floats(trlog(t2r(T), twist=True) / unit_factor(unit)),
-        "quat_sxyz": floats(q),
-        "quat_xyzw": floats(q2xyzw(q)),
-        "notes": notes + _notes(T, o),
-    }
-
-
-_ROWS = (
-    ("translation", "translation", "x y z"),
-    ("eul", "eul", "phi theta psi: Rz(phi) Ry(theta) Rz(psi)"),
-    ("eul_flip", "eul (flip)", "the other solution, theta <= 0"),
-    ("rpy_xyz", "rpy xyz", "roll pitch yaw: Rx(roll) Ry(pitch) Rz(yaw)"),
-    ("rpy_zyx", "rpy zyx", "roll pitch yaw: Rz(yaw) Ry(pitch) Rx(roll)"),
-    ("rotvec", "rotvec", "theta * axis"),
-    ("quat_sxyz", "quat sxyz", "s x y z"),
-    ("quat_xyzw", "quat xyzw", "x y z s"),
-)
-
-
-def _cells(values: Sequence[float]) -> str:
-    return "".join(f"{_num(v):>12}" for v in values)
-
-
-def _text(r: dict[str, Any]) -> str:
-    unit = r["units"]["angle"]
-    lines = [
-        f"{'pose':<12}{r['pose']}",
-        f"{'angles':<12}{'degrees' if unit == 'deg' else 'radians'}",
-    ]
-    for k, row in enumerate(r["matrix"]):
-        lines.append(f"{'matrix' if k == 0 else '':<12}{_cells(row)}")
-    for key, label, legend in _ROWS:
-        lines.append(f"{label:<12}{_cells(r[key])}    ({legend})")
-        if key == "rpy_zyx":
-            av = r["angvec"]
-            cells = _cells([av["angle"], *av["axis"]])
-            lines.append(f"{'angvec':<12}{cells}    (theta, unit axis x y z)")
-    lines += [f"{'note' if k == 0 else '':<12}{n}" for k, n in enumerate(r["notes"])]
-    return "\n".join(lines)
-
-
-def _json(r: dict[str, Any]) -> str:
-    """JSON with one key per line and each value on its line."""
-    import json
-
-    return "{\n" + ",\n".join(f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in r.items()) + "\n}"
 
 
 # -- pictures --------------------------------------------------------------------------------
 
 
-def _axes() -> Any:
+def _figure_suffixes() -> tuple[str, ...]:
+    """The file suffixes matplotlib writes (``.png``, ``.pdf``, ``.svg``, ...)."""
     try:
         from matplotlib.figure import Figure
     except ImportError:
         raise _EnvironmentProblem(
             "--plot and --animate need matplotlib: pip install 'posekit[plot]'"
         ) from None
+    return tuple(f".{s}" for s in Figure().canvas.get_supported_filetypes())
+
+
+def _picture_path(option: str, path: str | None) -> str | None:
+    """``path`` when it names a file whose suffix says a format ``option`` writes."""
+    if path is None:
+        return None
+    example = "pose.png" if option == "--plot" else "pose.gif"
+    if not path.strip():
+        raise CliError(f"{option}: expected a file name such as {example}, got {path!r}")
+    if os.path.isdir(path):
+        raise CliError(
+            f"{option}: {path!r} is a directory; expected a file name such as "
+            f"{os.path.join(path, example)!r}"
+        )
+    suffixes = _figure_suffixes() if option == "--plot" else MOVIE_SUFFIXES
+    suffix = os.path.splitext(path)[1]
+    if suffix.lower() not in suffixes:
+        got = f"suffix {suffix!r}" if suffix else "no suffix"
+        raise CliError(
+            f"{option}: expected a file name ending in one of {' '.join(suffixes)}, "
+            f"got {path!r} ({got})"
+        )
+    return path
+
+
+def _axes(T: FloatArray, title: str) -> tuple[Any, float]:
+    """3D axes with the world frame drawn, and the axis length for the scene {0} and T."""
+    from matplotlib.figure import Figure
+
     ax = Figure(figsize=(5, 5)).add_subplot(projection="3d")
     for axis in "xyz":
         getattr(ax, f"set_{axis}label")(axis)
-    trplot(np.eye(4), style="line", color="0.6", ax=ax)
-    return ax
+    length = default_length(np.stack((np.eye(4), T)))
+    trplot(np.eye(4), style="line", color="0.6", ax=ax, length=length)
+    ax.set_title(title if len(title) <= 60 else title[:57] + "...", fontsize=10)
+    return ax, length
 
 
-def _pictures(T: FloatArray, plot: str | None, animate: str | None) -> None:
-    """Draw T to ``plot`` and animate it to ``animate``; failures become one-line messages."""
+def _pictures(T: FloatArray, plot: str | None, animate: str | None, title: str) -> None:
+    """Draw T to ``plot`` and animate it to ``animate``, saying what was written."""
     for option, path in (("--plot", plot), ("--animate", animate)):
         if path is None:
             continue
         try:
-            ax = _axes()
+            ax, length = _axes(T, title)
             if option == "--plot":
-                trplot(T, frame="T", style="rgb", ax=ax)
-                ax.figure.savefig(path)
+                trplot(T, frame="T", style="rgb", ax=ax, length=length)
+                suffix = os.path.splitext(path)[1][1:].lower()
+                ax.figure.savefig(path, format=suffix)
             else:
-                tranimate(T, nframes=30, fps=15, movie=path, ax=ax, frame="T", style="rgb", dpi=80)
+                tranimate(
+                    T,
+                    nframes=30,
+                    fps=15,
+                    movie=path,
+                    ax=ax,
+                    frame="T",
+                    style="rgb",
+                    dpi=80,
+                    length=length,
+                )
         except OSError as exc:
             raise _EnvironmentProblem(f"{option}: cannot write {path!r} ({exc})") from None
         except RuntimeError as exc:
             raise _EnvironmentProblem(f"{option}: {exc}") from None
-        except (ValueError, TypeError) as exc:
-            raise CliError(f"{option}: {exc}") from None
+        what = "picture" if option == "--plot" else "animation"
+        print(f"posekit: wrote {path} ({what})", file=sys.stderr)
 
 
 # -- the command -----------------------------------------------------------------------------
@@ -450,13 +445,22 @@ example:
   {_EXAMPLE}
 """
 
-_VALUED = ("--order", "--plot", "--animate")
+_VALUED = ("--order", "--atol", "--plot", "--animate")
 _FLAGS = (
     ("--deg", "angles in degrees, in and out"),
     ("--json", "print JSON"),
-    ("--fix", "replace a matrix that is not a rotation by the nearest one"),
+    (
+        "--fix",
+        "replace a matrix by the nearest rotation and say how far it moved; refused for a "
+        f"matrix farther than {FIX_LIMIT:g} from one (max |R^T R - I|) or with det <= 0",
+    ),
 )
 _ORDER_HELP = "axis order of rpy terms: xyz = Rx Ry Rz (default), zyx = Rz Ry Rx"
+_ATOL_HELP = (
+    "tolerance of matrix terms: a rotation when max |R^T R - I| <= ATOL and det > 0, and "
+    f"a bottom row within ATOL of (0 0 0 1) (default {ATOL:g})"
+)
+_PLOT_HELP = "draw the frame to an image file; the suffix gives the format (.png, .pdf, .svg, ...)"
 _ANIMATE_HELP = "animate from the identity to the pose (.gif or .mp4)"
 
 
@@ -468,8 +472,15 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _terms_help() -> str:
+    import textwrap
+
     rows = [
-        f"  {t.usage if not t.counts else 'matrix m11 ... | matrix -':<28}{t.help}"
+        textwrap.fill(
+            f"{t.usage if not t.counts else 'matrix m11 ... | matrix -':<28}{t.help}",
+            width=80,
+            initial_indent="  ",
+            subsequent_indent=" " * 30,
+        )
         for t in _TERMS.values()
     ]
     return (
@@ -491,10 +502,11 @@ def _show_parser() -> _Parser:
         allow_abbrev=False,
     )
     p.add_argument("terms", nargs="*", metavar="TERM", help="the pose, a chain of terms")
-    for flag, text in _FLAGS:
-        p.add_argument(flag, action="store_true", help=text)
+    for flag, explained in _FLAGS:
+        p.add_argument(flag, action="store_true", help=explained)
     p.add_argument("--order", choices=("xyz", "zyx"), default="xyz", help=_ORDER_HELP)
-    p.add_argument("--plot", metavar="FILE.png", help="draw the frame to an image file")
+    p.add_argument("--atol", default=str(ATOL), help=_ATOL_HELP)
+    p.add_argument("--plot", metavar="FILE.png", help=_PLOT_HELP)
     p.add_argument("--animate", metavar="FILE.gif", help=_ANIMATE_HELP)
     return p
 
@@ -523,17 +535,23 @@ def _split(argv: list[str]) -> tuple[list[str], list[str]]:
 def _show(argv: list[str]) -> int:
     options, tokens = _split(argv)
     args = _show_parser().parse_args(options)
-    o = _Options(deg=args.deg, order=args.order, fix=args.fix)
+    o = _Options(deg=args.deg, order=args.order, fix=args.fix, atol=_tolerance(args.atol))
+    plot = _picture_path("--plot", args.plot)
+    animate = _picture_path("--animate", args.animate)
     chain = _parse(tokens)
     notes: list[str] = []
     T = _evaluate(chain, o, notes)
-    report = _report(T, chain, o, notes)
-    if args.json:
-        print(_json(report))
-    else:
-        print(_text(report))
-    _pictures(T, args.plot, args.animate)
+    r = report(T, _echo(chain, o), o.unit, o.atol, notes)
+    print(as_json(r) if args.json else text(r))
+    _pictures(T, plot, animate, r["pose"])
     return 0
+
+
+def _tolerance(text: str) -> float:
+    v = _number(text)
+    if v is None or not (math.isfinite(v) and v >= 0.0):
+        raise CliError(f"--atol: expected a finite number >= 0, got {_shown(text)}")
+    return v
 
 
 def _version() -> str:
