@@ -39,6 +39,7 @@ from .registry import (
 )
 from .variants import (
     as_quat,
+    named,
     obj_attr,
     obj_method,
     obj_product,
@@ -54,6 +55,8 @@ V = Variant
 PBR = "pytransform3d.batch_rotations"
 PTR = "pytransform3d.trajectories"
 PT = "pytransform3d.transformations"
+NQ_Q = "q = quaternion.from_float_array(q)"
+NQ_QQ = "q1, q2 = quaternion.from_float_array(q1), from_float_array(q2)"
 SO3 = sm_unchecked("SO3")
 SE3 = sm_unchecked("SE3")
 
@@ -85,10 +88,13 @@ def _scipy_rotx(x: Inputs) -> Timed:
     return lambda: rot.from_euler("x", t).as_matrix()
 
 
-def _sm_uq() -> object:
+def _sm_uq_factory() -> object:
     """spatialmath's UnitQuaternion of N quaternions (it takes a list of them, not (N, 4))."""
     uq = resolve("spatialmath:UnitQuaternion")
     return lambda q: uq(list(q), check=False)
+
+
+_sm_uq = named("spatialmath.UnitQuaternion(list({}), check=False)", _sm_uq_factory)
 
 
 def _sm_r2q(x: Inputs) -> Timed:
@@ -180,6 +186,13 @@ def _angle_cases() -> list[Case]:
                     "Rotation.from_matrix(R).as_euler('ZYZ')",
                     scipy_chain("from_matrix", "R", out="as_euler", out_args=("ZYZ",)),
                 ),
+                V(
+                    "scipy.fast",
+                    "Rotation.from_matrix(R, assume_valid=True).as_euler('ZYZ')",
+                    scipy_chain(
+                        "from_matrix", "R", out="as_euler", out_args=("ZYZ",), assume_valid=True
+                    ),
+                ),
             ],
             ins.rotation_edges,
         ),
@@ -224,6 +237,13 @@ def _angle_cases() -> list[Case]:
                     "Rotation.from_matrix(R).as_euler('XYZ')",
                     scipy_chain("from_matrix", "R", out="as_euler", out_args=("XYZ",)),
                 ),
+                V(
+                    "scipy.fast",
+                    "Rotation.from_matrix(R, assume_valid=True).as_euler('XYZ')",
+                    scipy_chain(
+                        "from_matrix", "R", out="as_euler", out_args=("XYZ",), assume_valid=True
+                    ),
+                ),
             ],
             ins.rotation_edges,
         ),
@@ -253,6 +273,12 @@ def _angle_cases() -> list[Case]:
                     "scipy",
                     "Rotation.from_matrix(R).as_rotvec()",
                     scipy_chain("from_matrix", "R", out="as_rotvec"),
+                    rotvec_split,
+                ),
+                V(
+                    "scipy.fast",
+                    "Rotation.from_matrix(R, assume_valid=True).as_rotvec()",
+                    scipy_chain("from_matrix", "R", out="as_rotvec", assume_valid=True),
                     rotvec_split,
                 ),
                 V(
@@ -299,6 +325,17 @@ def _quaternion_cases() -> list[Case]:
                     ),
                 ),
                 V(
+                    "scipy.fast",
+                    "Rotation.from_matrix(R, assume_valid=True).as_quat(scalar_first=True)",
+                    scipy_chain(
+                        "from_matrix",
+                        "R",
+                        out="as_quat",
+                        out_kwargs={"scalar_first": True},
+                        assume_valid=True,
+                    ),
+                ),
+                V(
                     "pytransform3d",
                     "quaternions_from_matrices(R)",
                     bound(f"{PBR}:quaternions_from_matrices", "R"),
@@ -331,11 +368,16 @@ def _quaternion_cases() -> list[Case]:
                     scipy_chain("from_quat", "q", scalar_first=True),
                 ),
                 V(
+                    "scipy.fast",
+                    "Rotation.as_matrix()",
+                    obj_method(rotation_from_quat, "q", "as_matrix"),
+                ),
+                V(
                     "pytransform3d",
                     "matrices_from_quaternions(q)",
                     bound(f"{PBR}:matrices_from_quaternions", "q"),
                 ),
-                V("quaternion", "as_rotation_matrix(q)", _nq_q2r),
+                V("quaternion", "as_rotation_matrix(q)", _nq_q2r, setup=NQ_Q),
             ],
             ins.quaternion_edges,
         ),
@@ -364,7 +406,7 @@ def _quaternion_cases() -> list[Case]:
                     "batch_concatenate_quaternions(q1, q2)",
                     bound(f"{PBR}:batch_concatenate_quaternions", "q1", "q2"),
                 ),
-                V("quaternion", "quaternion * quaternion", _nq_qq, nq_floats),
+                V("quaternion", "quaternion * quaternion", _nq_qq, nq_floats, setup=NQ_QQ),
             ],
         ),
     ]

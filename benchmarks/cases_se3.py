@@ -43,6 +43,10 @@ def _pt_concat(x: Inputs) -> Timed:
     return partial(resolve(f"{PT}:concat"), x["T2"], x["T1"])
 
 
+def _pt_concat_fast(x: Inputs) -> Timed:
+    return partial(resolve(f"{PT}:concat"), x["T2"], x["T1"], check=False)
+
+
 def _pt_point(x: Inputs) -> Timed:
     return partial(resolve(f"{PT}:transform"), x["T"], np.append(x["p"], 1.0))
 
@@ -54,6 +58,11 @@ def _scipy_exp(x: Inputs) -> Timed:
 def _pt_exp(x: Inputs) -> Timed:
     f = resolve(f"{PT}:transform_from_exponential_coordinates")
     return partial(f, w_first(x["xi"]))
+
+
+def _pt_exp_fast(x: Inputs) -> Timed:
+    f = resolve(f"{PT}:transform_from_exponential_coordinates")
+    return partial(f, w_first(x["xi"]), check=False)
 
 
 def _pt_interp(x: Inputs) -> Timed:
@@ -84,6 +93,11 @@ def _compose() -> list[Case]:
                 V("posekit", "T1 @ T2", lambda x: partial(operator.matmul, x["T1"], x["T2"])),
                 V("math", "tolist, 36 products, np.array", bound(fm.compose, "T1", "T2")),
                 V("pytransform3d", "concat(T2, T1)", _pt_concat),
+                V(
+                    "pytransform3d.fast",
+                    "concat(T2, T1, check=False)",
+                    _pt_concat_fast,
+                ),
             ),
         ),
         Case(
@@ -125,6 +139,11 @@ def _inverse_and_points() -> list[Case]:
                 V("numpy", "closed form on views", bound(fn.trinv, "T")),
                 V(SMB, "trinv(T)", bound(f"{SMB}:trinv", "T")),
                 V("pytransform3d", "invert_transform(T)", bound(f"{PT}:invert_transform", "T")),
+                V(
+                    "pytransform3d.fast",
+                    "invert_transform(T, check=False)",
+                    bound(f"{PT}:invert_transform", "T", check=False),
+                ),
             ),
         ),
         Case(
@@ -197,6 +216,7 @@ def _construct() -> list[Case]:
                 V("numpy", "|RᵀR - I|, det, last row", bound(fn.check_se3, "T")),
                 V("spatialmath", "SE3(T)", bound("spatialmath:SE3", "T"), sm_array),
                 V("scipy", "RigidTransform.from_matrix(T)", _rigid_from("T"), as_matrix),
+                V("scipy.fast", RT_TRUSTED, _rigid_trusted, as_matrix),
                 V("pytransform3d", "check_transform(T)", bound(f"{PT}:check_transform", "T")),
             ),
             ins.bad_transform_edges,
@@ -222,6 +242,7 @@ def _construct() -> list[Case]:
                     bound("spatialmath:SE3", "T", check=False),
                     sm_array,
                 ),
+                V("scipy.fast", RT_TRUSTED, _rigid_trusted, as_matrix),
             ),
         ),
     ]
@@ -232,6 +253,13 @@ def _rigid_from(key: str) -> Callable[[Inputs], Timed]:
         return partial(rigid().from_matrix, x[key])
 
     return prepare
+
+
+RT_TRUSTED = "RigidTransform(T, normalize=False, copy=False)"
+
+
+def _rigid_trusted(x: Inputs) -> Timed:
+    return partial(rigid(), x["T"], normalize=False, copy=False)
 
 
 def _lie() -> list[Case]:
@@ -271,6 +299,12 @@ def _lie() -> list[Case]:
                     bound(f"{PT}:exponential_coordinates_from_transform", "T"),
                     v_first,
                 ),
+                V(
+                    "pytransform3d.fast",
+                    "exponential_coordinates_from_transform(T, check=False)",
+                    bound(f"{PT}:exponential_coordinates_from_transform", "T", check=False),
+                    v_first,
+                ),
             ),
             ins.transform_edges,
         ),
@@ -289,6 +323,11 @@ def _lie() -> list[Case]:
                 V("spatialmath", "SE3.Exp(xi)", bound("spatialmath:SE3.Exp", "xi"), sm_array),
                 V("scipy", "RigidTransform.from_exp_coords((ω, v))", _scipy_exp, as_matrix),
                 V("pytransform3d", "transform_from_exponential_coordinates((ω, v))", _pt_exp),
+                V(
+                    "pytransform3d.fast",
+                    "transform_from_exponential_coordinates((ω, v), check=False)",
+                    _pt_exp_fast,
+                ),
             ),
             ins.twist_edges,
         ),

@@ -38,6 +38,8 @@ from .variants import (
 )
 
 V = Variant
+NQ_Q = "q = quaternion.from_float_array(q)"
+NQ_QQ = "q1, q2 = quaternion.from_float_array(q1), from_float_array(q2)"
 SMB = "spatialmath.base"
 PR = "pytransform3d.rotations"
 
@@ -206,6 +208,11 @@ def _angles_of(name: str, seq: str, title: str) -> Case:
                 scipy_chain("from_matrix", "R", out="as_euler", out_args=(seq,)),
             ),
             V(
+                "scipy.fast",
+                f"Rotation.from_matrix(R, assume_valid=True).as_euler('{seq}')",
+                scipy_chain("from_matrix", "R", out="as_euler", out_args=(seq,), assume_valid=True),
+            ),
+            V(
                 "transforms3d",
                 f"mat2euler(R, 'r{seq.lower()}')",
                 bound("transforms3d.euler:mat2euler", "R", axes=f"r{seq.lower()}"),
@@ -242,6 +249,12 @@ def _tr2angvec() -> Case:
                 rotvec_split,
             ),
             V(
+                "scipy.fast",
+                "Rotation.from_matrix(R, assume_valid=True).as_rotvec()",
+                scipy_chain("from_matrix", "R", out="as_rotvec", assume_valid=True),
+                rotvec_split,
+            ),
+            V(
                 "transforms3d",
                 "mat2axangle(R)",
                 bound("transforms3d.axangles:mat2axangle", "R"),
@@ -251,6 +264,12 @@ def _tr2angvec() -> Case:
                 "pytransform3d",
                 "axis_angle_from_matrix(R)",
                 bound(f"{PR}:axis_angle_from_matrix", "R"),
+                axis_angle_split,
+            ),
+            V(
+                "pytransform3d.fast",
+                "axis_angle_from_matrix(R, check=False)",
+                bound(f"{PR}:axis_angle_from_matrix", "R", check=False),
                 axis_angle_split,
             ),
         ),
@@ -281,6 +300,17 @@ def _r2q() -> Case:
                 "scipy",
                 "Rotation.from_matrix(R).as_quat(scalar_first=True)",
                 scipy_chain("from_matrix", "R", out="as_quat", out_kwargs={"scalar_first": True}),
+            ),
+            V(
+                "scipy.fast",
+                "Rotation.from_matrix(R, assume_valid=True).as_quat(scalar_first=True)",
+                scipy_chain(
+                    "from_matrix",
+                    "R",
+                    out="as_quat",
+                    out_kwargs={"scalar_first": True},
+                    assume_valid=True,
+                ),
             ),
             V("transforms3d", "mat2quat(R)", bound("transforms3d.quaternions:mat2quat", "R")),
             V(
@@ -322,13 +352,18 @@ def _q2r() -> Case:
                 "Rotation.from_quat(q, scalar_first=True).as_matrix()",
                 scipy_chain("from_quat", "q", scalar_first=True),
             ),
+            V(
+                "scipy.fast",
+                "Rotation.as_matrix()",
+                obj_method(rotation_from_quat, "q", "as_matrix"),
+            ),
             V("transforms3d", "quat2mat(q)", bound("transforms3d.quaternions:quat2mat", "q")),
             V(
                 "pytransform3d",
                 "matrix_from_quaternion(q)",
                 bound(f"{PR}:matrix_from_quaternion", "q"),
             ),
-            V("quaternion", "as_rotation_matrix(q)", _nq_q2r),
+            V("quaternion", "as_rotation_matrix(q)", _nq_q2r, setup=NQ_Q),
         ),
         ins.quaternion_edges,
     )
@@ -369,7 +404,7 @@ def _qqmul() -> Case:
                 "concatenate_quaternions(q1, q2)",
                 bound(f"{PR}:concatenate_quaternions", "q1", "q2"),
             ),
-            V("quaternion", "quaternion * quaternion", _nq_qq, nq_floats),
+            V("quaternion", "quaternion * quaternion", _nq_qq, nq_floats, setup=NQ_QQ),
         ),
     )
 

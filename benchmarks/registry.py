@@ -34,8 +34,10 @@ LIBS = (
     "spatialmath.base",
     "spatialmath",
     "scipy",
+    "scipy.fast",
     "transforms3d",
     "pytransform3d",
+    "pytransform3d.fast",
     "quaternion",
 )
 LABELS = {
@@ -44,13 +46,18 @@ LABELS = {
     "numpy": "NumPy floor",
     "spatialmath.base": "spatialmath.base",
     "spatialmath": "spatialmath classes",
-    "scipy": "scipy",
+    "scipy": "scipy default",
+    "scipy.fast": "scipy fast path",
     "transforms3d": "transforms3d",
-    "pytransform3d": "pytransform3d",
+    "pytransform3d": "pytransform3d default",
+    "pytransform3d.fast": "pytransform3d fast path",
     "quaternion": "numpy-quaternion",
 }
 FLOORS = ("math", "numpy")
 PEERS = tuple(lib for lib in LIBS if lib != "posekit" and lib not in FLOORS)
+#: A peer's *fast path* column (its fastest equivalent call: input trusted or only checked,
+#: as posekit's, objects prepared where they store the input) and its default column.
+FAST = {"scipy.fast": "scipy", "pytransform3d.fast": "pytransform3d"}
 
 #: The module each library needs, and the distribution that carries its version.
 _MODULE = {
@@ -60,8 +67,10 @@ _MODULE = {
     "spatialmath.base": ("spatialmath.base", "spatialmath-python"),
     "spatialmath": ("spatialmath", "spatialmath-python"),
     "scipy": ("scipy.spatial.transform", "scipy"),
+    "scipy.fast": ("scipy.spatial.transform", "scipy"),
     "transforms3d": ("transforms3d", "transforms3d"),
     "pytransform3d": ("pytransform3d.rotations", "pytransform3d"),
+    "pytransform3d.fast": ("pytransform3d.rotations", "pytransform3d"),
     "quaternion": ("quaternion", "numpy-quaternion"),
 }
 _AVAILABLE: dict[str, str | None] = {}
@@ -98,6 +107,8 @@ class Variant:
     ``prepare(inputs)`` returns the timed call; ``read(result)`` converts its result to
     posekit's convention. ``needs`` names a posekit attribute (e.g. ``"SE3"``) without
     which the variant is "not available" (it runs as soon as the attribute exists).
+    ``call`` is what is timed; ``setup`` what ``prepare`` does beforehand, untimed, when
+    that is more than passing the inputs (an object built, a layout changed).
     """
 
     lib: str
@@ -105,6 +116,12 @@ class Variant:
     prepare: Callable[[Inputs], Timed]
     read: Callable[[Any], Any] = field(default=lambda r: r)
     needs: str = ""
+    setup: str = ""
+
+    @property
+    def before(self) -> str:
+        """What is done beforehand, untimed: ``setup``, or what the prepare helper records."""
+        return self.setup or str(getattr(self.prepare, "setup", ""))
 
     def missing(self) -> str | None:
         """Why this variant cannot run here, or None."""

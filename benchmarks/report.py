@@ -8,7 +8,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .registry import LABELS, LIBS
+from .registry import FAST, FLOORS, LABELS, LIBS
 from .runner import Result
 from .targets import Verdict
 
@@ -81,6 +81,8 @@ class _Notes:
 def _cell(r: Result | None, mine: Result | None, scale: float, notes: _Notes) -> str:
     if r is None:
         return "—"
+    if r.status == "same":
+        return "= default"
     what = f"{LABELS[r.lib]}, {r.case.ident}: {r.variant.call}"
     if r.status in ("wrong", "error"):
         return f"{r.status} {notes.ref(f'{what} — {r.detail}')}"
@@ -100,6 +102,15 @@ def _cell(r: Result | None, mine: Result | None, scale: float, notes: _Notes) ->
     if r.status == "edge":
         text += f" (edge) {notes.ref(f'{what} — {r.detail}')}"
     return text
+
+
+def _or_default(libs: dict[str, Result], col: str) -> Result | None:
+    """The result in column ``col``; in a fast-path column without a variant of its own, a
+    marker that the library's default call is already its fast path."""
+    if col in libs or col not in FAST or FAST[col] not in libs:
+        return libs.get(col)
+    base = libs[FAST[col]]
+    return Result(base.case, base.variant, status="same")
 
 
 def _full_n(r: Result, mine: Result | None) -> int:
@@ -127,7 +138,7 @@ def _table(results: Sequence[Result], scale: float, notes: _Notes) -> list[str]:
     for libs in _grouped(results).values():
         any_r = next(iter(libs.values()))
         mine = libs.get("posekit")
-        cells = [_cell(libs.get(c), mine, scale, notes) for c in cols]
+        cells = [_cell(_or_default(libs, c), mine, scale, notes) for c in cols]
         lines.append(f"| `{any_r.case.title}` | " + " | ".join(cells) + " |")
     return lines
 
@@ -188,6 +199,103 @@ def _targets(verdicts: Sequence[Verdict]) -> list[str]:
     return out
 
 
+def _unit(r: Result) -> tuple[float, str]:
+    return (1e6, "µs") if r.case.kind == "single" else (1e9, "ns/element")
+
+
+def _where(r: Result) -> str:
+    kind = {"single": "single call", "batch": "batch"}.get(r.case.kind, "scaling")
+    n = f", N = 10^{round(math.log10(r.n))}" if r.case.kind == "sweep" and r.n else ""
+    return f"{kind}{n}"
+
+
+def losses(results: Sequence[Result]) -> list[tuple[Result, Result]]:
+    """(posekit, peer) for every case where a peer's median is below posekit's."""
+    out = []
+    groups: dict[tuple[str, int], dict[str, Result]] = {}
+    for r in results:
+        groups.setdefault((r.case.ident, r.n if r.case.kind == "sweep" else 0), {})[r.lib] = r
+    for libs in groups.values():
+        mine = libs.get("posekit")
+        if mine is None or not mine.timed:
+            continue
+        for lib, r in libs.items():
+            if lib != "posekit" and lib not in FLOORS and r.timed and r.median < mine.median:
+                out.append((mine, r))
+    return out
+
+
+def _slower(run: Run) -> list[str]:
+    rs = run.single + run.batch + run.sweep
+    lost = losses(rs)
+    out = [
+        "## Where posekit is slower",
+        "",
+        "Generated from this run's medians: every case where a peer's call, by its default "
+        "or its fast path, takes less time than posekit's (the floors are not peers; the "
+        "targets below judge posekit against them). What each call times is listed under "
+        "*What is timed, per case*.",
+        "",
+    ]
+    if lost:
+        out += [
+            "| case | where | posekit | faster peer | its timed call | its time | posekit / peer |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        kinds = {"single": 0, "batch": 1, "sweep": 2}
+        order = {r.case.ident: i for i, r in enumerate(rs)}
+
+        def key(pair: tuple[Result, Result]) -> tuple[int, int, int, float]:
+            mine, r = pair
+            return (kinds[mine.case.kind], order[mine.case.ident], mine.n, r.median / mine.median)
+
+        for mine, r in sorted(lost, key=key):
+            scale, unit = _unit(mine)
+            out.append(
+                f"| `{mine.case.title}` | {_where(mine)} | {_num(mine.median * scale)} {unit} "
+                f"| {LABELS[r.lib]} | `{r.variant.call}` | {_num(r.median * scale)} {unit} "
+                f"| {mine.median / r.median:.2f}x |"
+            )
+        cases = len({(m.case.ident, m.n) for m, _ in lost})
+        out += ["", f"{cases} case(s) lost, {len(lost)} (case, peer) pair(s)."]
+    else:
+        out.append("None: posekit is at least as fast as every peer on every case they share.")
+    bad = [r for r in rs if r.lib == "posekit" and not r.timed]
+    if bad:
+        out += ["", "posekit not timed (wrong, error or missing) at: "]
+        out[-1] += ", ".join(f"`{r.case.ident}` ({r.status})" for r in bad) + "."
+    return [*out, ""]
+
+
+def _timed_calls(results: Sequence[Result]) -> list[str]:
+    out = [
+        "## What is timed, per case",
+        "",
+        "The timed call of each column; *beforehand* is work done once, untimed, before the "
+        "rounds (an object built from the input, a layout changed). The fast path is a "
+        "peer's fastest equivalent call: one that trusts its input or only checks it, as "
+        "posekit's readers do (`assume_valid=True`, `check=False`), or works on an object "
+        "prepared beforehand where that object stores the input (scipy's `Rotation` stores "
+        "quaternions); *= default* means the default call is already the fastest.",
+        "",
+    ]
+    seen: set[str] = set()
+    for ident, libs in _grouped(results).items():
+        if ident in seen:
+            continue
+        seen.add(ident)
+        any_r = next(iter(libs.values()))
+        parts = []
+        for lib in LIBS:
+            r = libs.get(lib)
+            if r is None or r.status == "not installed":
+                continue
+            before = f" (beforehand: `{r.variant.before}`)" if r.variant.before else ""
+            parts.append(f"{LABELS[lib]} `{r.variant.call}`{before}")
+        out.append(f"- `{any_r.case.title}` ({any_r.case.kind}): " + "; ".join(parts) + ".")
+    return [*out, ""]
+
+
 def _details(results: Sequence[Result]) -> list[str]:
     lines = [
         "| case | library | call | median | IQR / median | min | calls x rounds | N | mem "
@@ -232,6 +340,7 @@ def markdown(run: Run) -> str:
         f"| settings | {run.settings} |",
         "",
         *([f"- {line}" for line in run.skipped] + [""] if run.skipped else []),
+        *_slower(run),
         "## How to read the tables",
         "",
         READING,
@@ -256,6 +365,7 @@ def markdown(run: Run) -> str:
         out += ["## Targets", "", *_targets(run.verdicts), ""]
     if notes.texts:
         out += ["## Notes", "", *(f"{i + 1}. {t}" for i, t in enumerate(notes.texts)), ""]
+    out += _timed_calls(run.single + run.batch)
     out += ["## Details", "", *_details(run.single + run.batch + run.sweep), ""]
     return "\n".join(out)
 

@@ -17,7 +17,7 @@ from .runner import Result
 FLOOR_RATIO = 1.5
 SE3_PRODUCT_RATIO = 2.0
 MEMORY_RATIO = 3.0
-BATCH_PEERS = ("scipy", "pytransform3d", "quaternion")
+BATCH_PEERS = ("scipy", "scipy.fast", "pytransform3d", "pytransform3d.fast", "quaternion")
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,24 @@ from .registry import Inputs, Timed
 Factory = Callable[[], Any]
 
 
+def named(text: str, factory: Factory) -> Factory:
+    """``factory``, labelled with the constructor call it stands for (for the report), a
+    template with ``{}`` for the input: ``"Rotation.from_matrix({})"``."""
+    factory.text = text  # type: ignore[attr-defined]
+    return factory
+
+
+def _built(factory: Factory, *keys: str) -> str:
+    """What an object-holding variant builds beforehand: ``SO3(R)``, ``SO3(R1), SO3(R2)``."""
+    text = getattr(factory, "text", getattr(factory, "__name__", "?") + "({})")
+    return ", ".join(text.format(k) for k in keys)
+
+
+def _labelled(prepare: Callable[[Inputs], Timed], setup: str) -> Callable[[Inputs], Timed]:
+    prepare.setup = setup  # type: ignore[attr-defined]
+    return prepare
+
+
 def _arg(x: Inputs, key: Any) -> Any:
     return x[key] if isinstance(key, str) else key
 
@@ -51,7 +69,7 @@ def obj_method(
         obj = factory()(x[key])
         return partial(getattr(obj, name), *(_arg(x, k) for k in arg_keys), **kwargs)
 
-    return prepare
+    return _labelled(prepare, _built(factory, key))
 
 
 def obj_attr(factory: Factory, key: str, name: str) -> Callable[[Inputs], Timed]:
@@ -60,7 +78,7 @@ def obj_attr(factory: Factory, key: str, name: str) -> Callable[[Inputs], Timed]
     def prepare(x: Inputs) -> Timed:
         return partial(operator.attrgetter(name), factory()(x[key]))
 
-    return prepare
+    return _labelled(prepare, _built(factory, key))
 
 
 def obj_product(factory: Factory, k1: str, k2: str) -> Callable[[Inputs], Timed]:
@@ -70,7 +88,7 @@ def obj_product(factory: Factory, k1: str, k2: str) -> Callable[[Inputs], Timed]
         make = factory()
         return partial(operator.mul, make(x[k1]), make(x[k2]))
 
-    return prepare
+    return _labelled(prepare, _built(factory, k1, k2))
 
 
 def obj_times(
@@ -86,32 +104,31 @@ def obj_times(
         b = x[other] if layout is None else layout(x[other])
         return partial(operator.mul, factory()(x[key]), b)
 
-    return prepare
+    return _labelled(prepare, _built(factory, key) + ("" if layout is None else f", {other}.T"))
 
 
-def rigid_from_matrix() -> Any:
-    return rigid().from_matrix
-
-
-def rotation_from_matrix() -> Any:
-    return rotation().from_matrix
-
-
-def rotation_from_quat() -> Any:
-    return partial(rotation().from_quat, scalar_first=True)
+rigid_from_matrix = named("RigidTransform.from_matrix({})", lambda: rigid().from_matrix)
+rotation_from_matrix = named("Rotation.from_matrix({})", lambda: rotation().from_matrix)
+rotation_from_quat = named(
+    "Rotation.from_quat({}, scalar_first=True)",
+    lambda: partial(rotation().from_quat, scalar_first=True),
+)
 
 
 def sm_class(name: str) -> Factory:
-    return lambda: resolve(f"spatialmath:{name}")
+    return named(f"spatialmath.{name}({{}})", lambda: resolve(f"spatialmath:{name}"))
 
 
 def sm_unchecked(name: str) -> Factory:
     """A spatialmath class constructed with ``check=False`` (setup only, not timed)."""
-    return lambda: partial(resolve(f"spatialmath:{name}"), check=False)
+    return named(
+        f"spatialmath.{name}({{}}, check=False)",
+        lambda: partial(resolve(f"spatialmath:{name}"), check=False),
+    )
 
 
 def pk_class(name: str) -> Factory:
-    return lambda: resolve(f"posekit:{name}")
+    return named(f"posekit.{name}({{}})", lambda: resolve(f"posekit:{name}"))
 
 
 # -- readers: a result in posekit's convention ----------------------------------------
