@@ -11,7 +11,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import cases_batch, cases_single, machine
+from . import accuracy, cases_batch, cases_single, machine
 from .registry import LABELS, LIBS, Case
 from .report import Run, as_json, markdown
 from .runner import Result, run_case, run_sweep
@@ -19,6 +19,8 @@ from .targets import evaluate
 from .timing import FULL, QUICK
 
 DEFAULT_OUTPUT = machine.ROOT / "docs" / "benchmarks.md"
+DEFAULT_ACCURACY = machine.ROOT / "docs" / "accuracy.md"
+QUICK_RANDOM = 50
 
 
 def parse(argv: Sequence[str] | None) -> argparse.Namespace:
@@ -50,6 +52,13 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         "full run; partial runs write nothing unless given)",
     )
     p.add_argument("--json", metavar="PATH", type=Path, help="also dump the results as JSON")
+    p.add_argument(
+        "--accuracy",
+        action="store_true",
+        help="instead of timing, measure float64 errors at adversarial rotations and write "
+        f"{DEFAULT_ACCURACY.relative_to(machine.ROOT)} (or --output); with --quick, "
+        f"{QUICK_RANDOM} random rotations instead of {accuracy.RANDOM}",
+    )
     args = p.parse_args(argv)
     if args.libs:
         libs = tuple(s.strip() for s in args.libs.split(","))
@@ -89,8 +98,8 @@ def execute(args: argparse.Namespace) -> Run:
     patterns = [s.strip() for s in args.only.split(",")] if args.only else []
     start = time.perf_counter()
     run = Run(
-        command=" ".join(["python -m benchmarks", *map(shlex.quote, sys.argv[1:])]),
-        date=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        command=_command(),
+        date=_now(),
         settings=settings.describe(),
         machine=machine.rows(args.libs),
         libs=args.libs,
@@ -122,8 +131,31 @@ def execute(args: argparse.Namespace) -> Run:
     return run
 
 
+def _command() -> str:
+    return " ".join(["python -m benchmarks", *map(shlex.quote, sys.argv[1:])])
+
+
+def _now() -> str:
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+
+
+def run_accuracy(args: argparse.Namespace) -> int:
+    """``--accuracy``: the error tables, written to docs/accuracy.md (or ``--output``)."""
+    start = time.perf_counter()
+    acc = accuracy.measure_all(QUICK_RANDOM if args.quick else accuracy.RANDOM)
+    output = args.output or DEFAULT_ACCURACY
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(accuracy.markdown(acc, _command(), _now()), encoding="utf-8")
+    worst = accuracy.posekit_worst(acc)
+    print(f"posekit's largest error {worst:.1e}; {time.perf_counter() - start:.1f} s")
+    print(f"wrote {output}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
+    if args.accuracy:
+        return run_accuracy(args)
     run = execute(args)
     output = args.output
     partial = args.quick or args.only or args.libs != LIBS or args.no_sweep

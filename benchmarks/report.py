@@ -51,6 +51,16 @@ READING = """\
   representation (spatialmath's `SO3` holds matrices, numpy-quaternion arrays hold
   quaternions); a constructor that converts (scipy's `Rotation.from_matrix`) is timed.
   Products, inverses and point transforms of poses time the operation on prepared objects.
+- Two columns for scipy and pytransform3d: the *default* call (what their documentation
+  shows first: scipy's `Rotation.from_matrix(R)` orthogonalises its input, pytransform3d's
+  single-pose functions validate theirs) and the *fast path*, the library's fastest
+  equivalent call: input trusted (`assume_valid=True`, `RigidTransform(T,
+  normalize=False)`, `check=False`), or an object prepared beforehand where the object
+  stores the input (`Rotation.as_matrix()` on a `Rotation` built from the quaternions).
+  posekit's readers trust or only check their input and never repair it, so the fast path
+  is the like-with-like comparison; *= default* marks a case whose default call is already
+  the fastest. Per case, *What is timed* at the end lists every column's timed call and
+  what was built beforehand.
 - Batches: nanoseconds per element at N poses. A variant whose single call would exceed
   the cap (a Python loop over poses) runs at a smaller N, shown in the cell.
 - Peak extra memory: tracemalloc's peak during one call (NumPy reports its buffers to it)

@@ -17,7 +17,7 @@ import pytest
 import posekit as pk
 
 ROOT = Path(__file__).resolve().parent.parent
-LIBS = "posekit,math,numpy,scipy"
+LIBS = "posekit,math,numpy,scipy,scipy.fast"
 
 
 @pytest.fixture
@@ -47,6 +47,7 @@ def test_quick_run_checks_every_variant_and_writes_markdown(tmp_path: Path) -> N
     results = json.loads(js.read_text(encoding="utf-8"))["results"]
     seen = {(r["case"], r["lib"]) for r in results}
     assert {("single/rotx", "posekit"), ("batch/r2q", "scipy"), ("sweep/r2q", "numpy")} <= seen
+    assert {("batch/r2q", "scipy.fast"), ("sweep/r2q", "scipy.fast")} <= seen
     bad = [(r["case"], r["lib"], r["status"], r["detail"]) for r in results if r["status"] != "ok"]
     assert bad == []
     assert all(r["median"] > 0 for r in results)
@@ -55,6 +56,49 @@ def test_quick_run_checks_every_variant_and_writes_markdown(tmp_path: Path) -> N
     for heading in ("## Single calls", "## Batches", "## Scaling", "## Targets", "## Details"):
         assert heading in text
     assert "| `r2q(R)` | **" in text
+    assert text.index("## Where posekit is slower") < text.index("## How to read the tables")
+    assert "| scipy default | scipy fast path |" in text
+    assert "`Rotation.from_matrix(R, assume_valid=True).as_quat(scalar_first=True)`" in text
+    assert "= default" in text  # rotx: scipy has no faster call than its default
+
+
+def _timed(case: object, lib: str, seconds: float) -> object:
+    from benchmarks.peers import bound
+    from benchmarks.registry import Variant
+    from benchmarks.runner import Result
+
+    return Result(case, Variant(lib, f"{lib} call", bound(pk.r2q, "R")), times=[seconds] * 3)
+
+
+def test_where_posekit_is_slower_lists_exactly_the_cases_a_peer_wins(harness: object) -> None:
+    from benchmarks.report import Run, losses, markdown
+
+    won, lost = _r2q_case(pk.r2q, pk.r2q, pk.r2q, pk.r2q), _r2q_case(pk.r2q, pk.r2q, pk.r2q, pk.r2q)
+    lost = type(lost)(**{**lost.__dict__, "name": "q2r", "title": "q2r(q)"})
+    results = [
+        _timed(won, "posekit", 1e-6),
+        _timed(won, "scipy", 2e-6),
+        _timed(won, "numpy", 0.5e-6),  # a floor: never a loss
+        _timed(lost, "posekit", 3e-6),
+        _timed(lost, "scipy", 4e-6),
+        _timed(lost, "scipy.fast", 1e-6),
+    ]
+    pairs = losses(results)
+    assert [(m.case.title, r.lib) for m, r in pairs] == [("q2r(q)", "scipy.fast")]
+    run = Run("cmd", "now", "quick", [], ("posekit", "numpy", "scipy", "scipy.fast"), [])
+    run.single = results
+    text = markdown(run)
+    top = text[text.index("## Where posekit is slower") : text.index("## How to read")]
+    assert (
+        "| `q2r(q)` | single call | 3 µs | scipy fast path | `scipy.fast call` | 1 µs | 3.00x |"
+        in top
+    )
+    assert "`r2q(R)`" not in top
+    # the r2q row shows "= default" in the fast column: scipy has no other call there
+    row = next(line for line in text.splitlines() if line.startswith("| `r2q(R)` |"))
+    assert row.endswith("| = default |")
+    run.single = results[:3]
+    assert "None: posekit is at least as fast" in markdown(run)
 
 
 def _r2q_case(posekit: object, floor: object, peer: object, other: object) -> object:
@@ -111,3 +155,73 @@ def test_quantiles_interpolate_linearly(harness: object) -> None:
 
     assert quantiles([4.0, 1.0, 3.0, 2.0, 5.0]) == (2.0, 3.0, 4.0)
     assert quantiles([1.0, 2.0]) == (1.25, 1.5, 1.75)
+
+
+def test_accuracy_smoke_posekit_at_rounding_everywhere(harness: object) -> None:
+    from benchmarks import accuracy
+
+    acc = accuracy.measure_all(n_random=20, libs=("posekit", "scipy"))
+    assert [c.label for c in acc.columns] == ["posekit", "scipy"]
+    labels = set(acc.rows)
+    for want in (
+        "identity",
+        "1e-12 rad about x",
+        "π − 1e-12 about generic axis",
+        "π exactly about generic axis",
+        "ZYZ θ = π",
+        "RPY zyx pitch = −π/2",
+        "random (max over 20, seeded)",
+    ):
+        assert want in labels
+    for key, table in acc.cells.items():
+        for label, row in zip(acc.rows, table, strict=True):
+            cell = row[0]
+            assert cell.status == "ok", (key, label, cell.detail)
+            applies = key not in ("angle", "axis") or label.startswith(("random", "1e", "π"))
+            if applies:
+                assert cell.value is not None, (key, label)
+                assert cell.value <= 4e-15, (key, label, cell.value)
+    assert accuracy.posekit_worst(acc) <= 4e-15
+
+
+def test_accuracy_references_are_exact_and_wrong_results_are_flagged(harness: object) -> None:
+    import math
+    from decimal import Decimal
+
+    from benchmarks import accuracy
+    from benchmarks import accuracy_points as ap
+
+    for x in (1e-12, 0.3, 1.5, 3.0):
+        s, c = ap.sin_cos(Decimal(x))
+        assert abs(float(s) - math.sin(x)) <= 1e-16
+        assert abs(float(c) - math.cos(x)) <= 2e-16
+    n = ap.unit(ap.GENERIC)
+    R = ap.to_float(ap.rodrigues(ap.PI, n))
+    v = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
+    assert np.abs(R - (2 * np.outer(v, v) - np.eye(3))).max() <= 4e-16
+    p = ap.angle_axis_point("0.5 about z", Decimal("0.5"), (0, 0, 1))
+    # the inverse rotation is wrong; (2π − θ, −n) is the same rotation, so correct
+    assert accuracy.error(lambda R: R.T, "round trip", p) == pytest.approx(2 * math.sin(0.5))
+    assert accuracy.error(lambda R: (2 * math.pi - 0.5, [0, 0, -1.0]), "axis", p) == 0.0
+    assert accuracy.error(lambda R: (2 * math.pi - 0.5, [0, 0, -1.0]), "angle", p) < 1e-15
+    assert accuracy.error(lambda R: (0.5, [0, 0, -1.0]), "axis", p) == 2.0
+    assert accuracy.Cell(1e-3).text() == "**wrong** (1.0e-03)"
+    assert accuracy.Cell(3.3e-16).text() == "3.3e-16"
+    assert accuracy.Cell(status="n/a").text() == "n/a"
+
+
+def test_accuracy_mode_writes_the_tables_with_the_command_on_top(tmp_path: Path) -> None:
+    md = tmp_path / "accuracy.md"
+    done = subprocess.run(
+        [sys.executable, "-m", "benchmarks", "--accuracy", "--quick", "--output", str(md)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    text = md.read_text(encoding="utf-8")
+    assert "Generated by `python -m benchmarks --accuracy --quick --output " in text.splitlines()[2]
+    for heading in ("## Summary", "## R → quaternion → R", "## R → log → exp → R"):
+        assert heading in text
