@@ -355,7 +355,7 @@ def markdown(acc: Accuracy, command: str, date: str) -> str:
         "",
         "| column | version | functions |",
         "|---|---|---|",
-        *(f"| {c.label} | {version(dists[c.label])} | {c.calls} |" for c in acc.columns),
+        *(f"| {c.label} | {_version(dists[c.label])} | {c.calls} |" for c in acc.columns),
         "",
         *([f"- {s}" for s in acc.skipped] + [""] if acc.skipped else []),
     ]
@@ -379,6 +379,12 @@ def markdown(acc: Accuracy, command: str, date: str) -> str:
     if notes:
         out += ["## Notes", "", *(f"{i + 1}. {t}" for i, t in enumerate(notes)), ""]
     return "\n".join(out)
+
+
+def _version(dist: str) -> str:
+    from .machine import posekit_version
+
+    return posekit_version() if dist == "posekit" else version(dist)
 
 
 def _summary(acc: Accuracy) -> list[str]:
@@ -406,7 +412,9 @@ angle and an axis by Rodrigues' formula, or three Euler or roll-pitch-yaw angles
 60-digit decimal arithmetic, independently of posekit and of every peer, and rounded once
 to float64. A round trip (R → quaternion → R, R → angles → R, R → log → exp → R, each
 library with its own pair of functions) is judged against that matrix; the angle and the
-axis against the generator's (the axis up to sign, which is free at π). Cells: the largest
+axis against the generator's (an angle returned as 2π − θ or −θ, with the axis reversed,
+is the same rotation and counts as θ; the angle's difference is taken in decimal; the
+axis's sign is free only at exactly π). Cells: the largest
 absolute error over the entries, in float64 (about 1.1e-16 is one rounding of an entry
 near 1); **wrong** marks an error above {wrong:g}; *error*: the library raised on a valid
 rotation (see the notes); *n/a*: the library has no such operation; —: the measure does not
