@@ -266,8 +266,8 @@ def _slower(run: Run) -> list[str]:
                 f"| {LABELS[r.lib]} | `{r.variant.call}` | {_num(r.median * scale)} {unit} "
                 f"| {mine.median / r.median:.2f}x |"
             )
-        cases = len({(m.case.ident, m.n) for m, _ in lost})
-        out += ["", f"{cases} case(s) lost, {len(lost)} (case, peer) pair(s)."]
+        ops = len({m.case.title for m, _ in lost})
+        out += ["", f"{len(lost)} row(s); {ops} operation(s) where a peer is faster somewhere."]
     else:
         out.append("None: posekit is at least as fast as every peer on every case they share.")
     bad = [r for r in rs if r.lib == "posekit" and not r.timed]
