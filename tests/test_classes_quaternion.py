@@ -96,7 +96,7 @@ def test_quaternion_str() -> None:
     [
         (lambda: Quaternion([1, 2, 3]), ValueError, r"q: expected shape \(\.\.\., 4\)"),
         (lambda: Quaternion([np.nan, 0, 0, 0]), ValueError, "q: expected finite numbers"),
-        (lambda: Quaternion(SO3()), TypeError, "q: expected an array of shape .* got a SO3"),
+        (lambda: Quaternion(pk.Twist3()), TypeError, "q: expected an array of shape .* Twist3"),
         (lambda: one * "a", TypeError, r"Quaternion \* str: expected a Quaternion"),
         (lambda: one * np.ones(4), TypeError, r"Quaternion \* ndarray: expected a Quaternion"),
         (lambda: one * True, TypeError, r"Quaternion \* bool"),
@@ -104,8 +104,7 @@ def test_quaternion_str() -> None:
         (lambda: "a" * one, TypeError, r"str \* Quaternion: expected a real number"),
         (lambda: one * math.inf, ValueError, "scale: expected a finite number"),
         (lambda: one + 1.0, TypeError, "unsupported operand"),
-        (lambda: one + UnitQuaternion(), TypeError, "unsupported operand"),
-        (lambda: one - UnitQuaternion(), TypeError, "unsupported operand"),
+        (lambda: one - SO3(), TypeError, "unsupported operand"),
         (lambda: Quaternion([0, 0, 0, 0]).inv(), ValueError, "expected a non-zero quaternion"),
         (lambda: Quaternion([0, 0, 0, 0]).unit(), ValueError, "expected a non-zero quaternion"),
         (lambda: quats(4) + quats(3), ValueError, r"Quaternion \+ Quaternion: batch shapes \(4,\)"),
@@ -163,7 +162,7 @@ def test_double_cover() -> None:
 def test_dot_and_angle() -> None:
     a, b = UnitQuaternion.Rand(5, rng=5), UnitQuaternion.Rand(5, rng=6)
     np.testing.assert_allclose(a.dot(b), np.sum(a.vec * b.vec, axis=-1), atol=1e-15)
-    np.testing.assert_array_equal(a.angle(b), pk.angdist(a.R, b.R))
+    np.testing.assert_allclose(a.angle(b), pk.angdist(a.R, b.R), rtol=0, atol=2e-15)
     np.testing.assert_allclose(a.angle(b, unit="deg"), np.degrees(pk.angdist(a.R, b.R)))
     one = UnitQuaternion.Rx(0.1)
     assert abs(float(one.angle(UnitQuaternion.Rx(0.4))) - 0.3) < 1e-15
@@ -212,7 +211,7 @@ def test_unit_quaternion_str() -> None:
         ((np.diag([1.0, -1.0, 1.0]),), {}, ValueError, "det R = -1"),
         (([np.nan, 0, 0, 0],), {}, ValueError, "q: expected finite numbers"),
         ((SO3(),), {}, TypeError, r"got a SO3; convert with R\.UnitQuaternion\(\)"),
-        ((Quaternion(),), {}, TypeError, r"got a Quaternion; .* q\.unit\(\)"),
+        ((Quaternion([2, 0, 0, 0]),), {}, ValueError, r"\|q\| = 2; normalise explicitly"),
         (("q",), {}, TypeError, "q: expected real numbers"),
         (([1, 0, 0, 0],), {"atol": -1.0}, ValueError, "atol: expected a non-negative number"),
     ],
@@ -237,13 +236,13 @@ def test_check_and_atol() -> None:
 @pytest.mark.parametrize(
     ("call", "error", "match"),
     [
-        (lambda: UnitQuaternion() * 2.0, TypeError, r"UnitQuaternion \* float: poses do not scale"),
-        (lambda: 2 * UnitQuaternion(), TypeError, r"int \* UnitQuaternion: poses do not scale"),
+        (lambda: UnitQuaternion() * "a", TypeError, r"UnitQuaternion \* str: expected a Unit"),
+        (lambda: "a" * UnitQuaternion(), TypeError, r"str \* UnitQuaternion: expected a real"),
         (lambda: UnitQuaternion() * SO3(), TypeError, "only poses of the same class compose"),
         (lambda: UnitQuaternion() @ one, TypeError, "UnitQuaternion @ Quaternion: only poses"),
         (lambda: UnitQuaternion() @ [1, 2, 3], TypeError, "@ composes poses"),
         (lambda: np.ones(3) * UnitQuaternion(), TypeError, "points go on the right"),
-        (lambda: UnitQuaternion() + UnitQuaternion(), TypeError, "unsupported operand"),
+        (lambda: UnitQuaternion() + SO3(), TypeError, "unsupported operand"),
         (lambda: UnitQuaternion() * [1, 2], ValueError, r"v: expected shape \(\.\.\., 3\)"),
         (lambda: UnitQuaternion().angle(one), TypeError, "other: expected UnitQuaternion, got"),
         (lambda: UnitQuaternion().dot(SO3()), TypeError, "other: expected UnitQuaternion"),

@@ -195,7 +195,7 @@ def test_animate_delegates_to_tranimate() -> None:
 @pytest.mark.parametrize(
     ("args", "kwargs", "error", "match"),
     [
-        ((np.eye(3),), {}, ValueError, r"T: expected shape \(\.\.\., 4, 4\), got shape \(3, 3\)"),
+        ((np.eye(2),), {}, ValueError, r"T: expected shape \(\.\.\., 4, 4\), got shape \(2, 2\)"),
         ((2 * np.eye(4),), {}, ValueError, r"bottom row \[0\.0, 0\.0, 0\.0, 2\.0\] \(max error 1"),
         ((pk.r2t(np.diag([1.0, 1.0, -1.0])),), {}, ValueError, "det R = -1 .a reflection"),
         (

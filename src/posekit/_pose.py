@@ -17,14 +17,16 @@ no maths here
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable, Iterator
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, describe
+from ._checks import FloatArray, _shape_str, boolean, describe, finite_scalar
 from .core.random import batch_shape
 from .core.rotations import default_atol, rotation_error
+from .printing import SupportsWrite
 
 _B = TypeVar("_B", bound="Batched")
 
@@ -52,15 +54,71 @@ def scipy_rotation() -> Any:
     return Rotation
 
 
+def is_scipy_rotation(x: object) -> bool:
+    """Whether ``x`` is a ``scipy.spatial.transform.Rotation`` (scipy imported only if so)."""
+    t = type(x)
+    if t.__name__ != "Rotation" or not t.__module__.startswith("scipy.spatial"):
+        return False
+    return isinstance(x, scipy_rotation())
+
+
 def owned_copy(a: FloatArray, source: object) -> FloatArray:
-    """``a`` as an array the caller may keep: copied unless it is already a private one.
+    """``a`` as an array the caller may keep: copied unless it is certainly a private one.
 
     ``a`` came from ``source`` through :func:`posekit._checks.as_real`, which returns the
-    input itself, a view of it, or (for lists and integer arrays) a new array.
+    input itself, a view of it, an array that shares the buffer of an object with
+    ``__array__`` or of a memoryview, or (for lists and integer arrays) a new array. Only
+    two are kept without a copy: what NumPy built from a Python list or tuple, and what
+    ``as_real`` converted from an ndarray of another dtype. Everything else is copied, so
+    an object never shares memory with its caller and never changes the caller's flags.
     """
-    if a is source or a.base is not None:
-        return a.copy()
-    return a
+    t = type(source)
+    if t is list or t is tuple:
+        return a
+    if t is np.ndarray and a is not source and a.base is None:
+        return a
+    return a.copy()
+
+
+def stacked(x: object, cls: type[Batched]) -> object:
+    """A list or tuple of ``cls`` objects (and arrays) as one new array; else ``x`` itself.
+
+    ``SE3([T1, T2])`` with SE3 objects, as the toolbox builds a batch from a list.
+    """
+    if (type(x) is list or type(x) is tuple) and any(isinstance(e, Batched) for e in x):
+        parts = []
+        for k, e in enumerate(x):
+            if isinstance(e, Batched) and not isinstance(e, cls):
+                raise TypeError(
+                    f"{cls.__name__}: expected a list of {cls.__name__} objects or arrays, "
+                    f"got {describe(e)} at index {k}"
+                )
+            parts.append(e._data if isinstance(e, cls) else e)
+        try:
+            return np.array(parts)
+        except ValueError:
+            raise ValueError(
+                f"{cls.__name__}: the items of the list do not have one shape"
+            ) from None
+    return x
+
+
+def real_scalar(value: object, name: str) -> float:
+    """:func:`~posekit._checks.finite_scalar`, with an integer too large for a float a
+    ``ValueError`` that names ``name`` (as :func:`~posekit._checks.as_real` does)."""
+    try:
+        return finite_scalar(value, name)  # type: ignore[arg-type]
+    except OverflowError:
+        raise ValueError(
+            f"{name}: expected a finite number, got an integer too large for a float"
+        ) from None
+
+
+def check_flag(check: object) -> bool:
+    """The ``check=`` option of a constructor: a bool (:func:`~posekit._checks.boolean`)."""
+    if check is True or check is False:
+        return check
+    return boolean(check, "check")
 
 
 def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
@@ -166,7 +224,8 @@ class Batched:
 
         Parameters
         ----------
-        items : iterable of objects of this class
+        items : iterable of objects of this class (or of a subclass: unit quaternions join
+            a ``Quaternion.concatenate`` as plain quaternions)
 
         Returns
         -------
@@ -189,7 +248,7 @@ class Batched:
         if not objs:
             raise ValueError(f"items: expected at least one {cls.__name__}, got none")
         for k, p in enumerate(objs):
-            if type(p) is not cls:
+            if not isinstance(p, cls):
                 raise TypeError(f"items[{k}]: expected {cls.__name__}, got {describe(p)}")
         parts = [p._data if p.shape else p._data[None] for p in objs]
         try:
@@ -302,7 +361,15 @@ class Batched:
         else:
             body = _nested(a.tolist(), len(prefix))
         dtype = "" if a.dtype == np.float64 else f", dtype={a.dtype}"
-        return f"{prefix}{body}{dtype}))"
+        return f"{prefix}{body}{dtype}){self._repr_check()})"
+
+    def _repr_check(self) -> str:
+        """``", check=False"`` when the constructor would refuse the data (built unchecked)."""
+        try:
+            type(self)(self._data)  # type: ignore[call-arg]
+        except (ValueError, TypeError):
+            return ", check=False"
+        return ""
 
     def _str_single(self) -> str:
         return np.array2string(self._data + 0.0, precision=4, suppress_small=True)
@@ -332,6 +399,32 @@ class Batched:
         if len(pick) < n:
             lines.insert(edge, "...")
         return "\n".join(lines)
+
+    def print(self, label: str | None = None, file: SupportsWrite | None = None) -> None:
+        """Print ``str(self)``, after ``label =`` if given (as spatialmath-python's ``print``).
+
+        Parameters
+        ----------
+        label : str, optional
+            Written first, as ``label = `` (on a line of its own for a batch).
+        file : file-like, optional
+            Where to print (anything with ``write``); standard output by default.
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.Rz([0.0, 0.5]).print("R")
+        R =
+        [0]: rpy/xyz = (0, 0, 0) rad
+        [1]: rpy/xyz = (0, 0, 0.5) rad
+        """
+        text = str(self)
+        if label is not None:
+            if not isinstance(label, str):
+                raise TypeError(f"label: expected a string, got {label!r}")
+            text = f"{label} =" + ("\n" if "\n" in text else " ") + text
+        out = sys.stdout if file is None else file
+        out.write(text + "\n")
 
     def _repr_html_(self) -> str:
         title = type(self).__name__

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, describe
+from ._checks import FloatArray, _shape_str, describe
 from ._pose import Batched
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
@@ -24,6 +24,7 @@ from .core.rotations import rotx, roty, rotz
 from .core.rpy import rpy2r, rpy2tr, tr2rpy
 from .core.transforms import trotx, troty, trotz
 from .core.twovec import oa2r, oa2tr
+from .printing import STDOUT, trprint
 
 NUMBERS = (int, float, complex, np.number)
 POINTS = (np.ndarray, list, tuple)
@@ -46,19 +47,63 @@ def operand_error(left: object, op: str, right: object) -> TypeError:
     return TypeError(f"{a} {op} {b}: expected a {a} or points of shape (..., 3)")
 
 
-def interp_ends(pose: Batched, other: object, s: object) -> tuple[FloatArray, FloatArray, object]:
+def points_error(exc: ValueError, points: object) -> ValueError:
+    """The error of ``pose * points`` for points that do not read as rows ``(..., 3)``."""
+    shape = getattr(points, "shape", None)
+    if shape is None and isinstance(points, (list, tuple)):
+        try:
+            shape = np.shape(points)
+        except ValueError:
+            shape = None
+    if shape is not None and len(shape) == 2 and shape[0] == 3 and shape[1] != 3:
+        return ValueError(
+            f"points: expected shape (..., 3), got shape {_shape_str(tuple(shape))}; "
+            "points are rows: pass P.T"
+        )
+    return exc
+
+
+def overflow_error(name: str) -> ValueError:
+    """The error for an integer too large for a float, as :func:`posekit._checks.as_real`."""
+    return ValueError(f"{name}: expected finite numbers, got an integer too large for a float")
+
+
+def _fractions(s: object, n: object) -> object:
+    """``s``, or the ``n`` fractions ``linspace(0, 1, n)``; an integer ``s > 1`` is an error."""
+    if n is not None:
+        if s is not None:
+            raise TypeError("n: expected s or n, got both")
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f"n: expected a positive integer (the number of poses), got {n!r}")
+        return np.linspace(0.0, 1.0, int(n))
+    if isinstance(s, (int, np.integer)) and not isinstance(s, bool) and s > 1:
+        raise ValueError(
+            f"s: expected a fraction (0 is the start, 1 the end), got the integer {s}; for "
+            f"{s} poses from start to end pass n={s} or s=np.linspace(0, 1, {s})"
+        )
+    return s
+
+
+def interp_ends(
+    pose: Batched, other: object, s: object, n: object = None
+) -> tuple[FloatArray, FloatArray, object]:
     """Start, end and fraction of ``pose.interp(other, s)``, or of ``pose.interp(s)``.
 
     One argument interpolates from the identity to ``pose``, as ``trinterp(T, s)`` does.
+    ``n`` gives ``s = linspace(0, 1, n)``; an integer ``s > 1`` (the toolbox's number of
+    steps) is a ``ValueError``.
     """
-    if s is None:
-        if isinstance(other, Batched):
-            raise TypeError(
-                f"s: missing; expected interp(other, s) or interp(s), got interp({describe(other)})"
-            )
-        return pose._unit, pose._data, other
-    a, b = pose._pair(other, "interp")
-    return a, b, s
+    if s is None and not isinstance(other, Batched):
+        other, s = None, other
+        a, b = pose._unit, pose._data
+    else:
+        a, b = pose._pair(other, "interp")
+    if s is None and n is None:
+        got = "" if other is None else describe(other)
+        raise TypeError(
+            f"s: missing; expected interp(other, s), interp(s) or n=, got interp({got})"
+        )
+    return a, b, _fractions(s, n)
 
 
 _R = TypeVar("_R", bound="Rotations")
@@ -74,6 +119,7 @@ class Rotations(Batched):
 
     __slots__ = ()
     _hom: ClassVar[bool] = False
+    _orient: ClassVar[str] = "rpy/xyz"
 
     @classmethod
     def _from_rotation(cls: type[_R], R: FloatArray) -> _R:
@@ -352,3 +398,63 @@ class Rotations(Batched):
         (0.5, array([0., 1., 0.]))
         """
         return tr2angvec(self._rotation(), unit)
+
+    # -- one-line text ------------------------------------------------------------------
+
+    def strline(
+        self, orient: str | None = None, unit: str = "rad", fmt: str = "{:.4g}", label: str = ""
+    ) -> str:
+        """One line of text per pose, :func:`~posekit.trprint` with ``file=None``.
+
+        Parameters
+        ----------
+        orient : {"rpy/xyz", "rpy/zyx", "eul", "angvec", "quat"}, optional
+            Default ``"rpy/xyz"``; ``"quat"`` for a UnitQuaternion (written with ``s >= 0``).
+        unit, fmt, label
+            As for :func:`~posekit.trprint`.
+
+        Returns
+        -------
+        str
+            One line per pose (C order), joined by newlines.
+
+        Examples
+        --------
+        >>> from posekit import SE3, UnitQuaternion
+        >>> (SE3.Trans(1, 2, 3) * SE3.Rx(90, unit="deg")).strline(unit="deg")
+        't = (1, 2, 3); rpy/xyz = (90, 0, 0) deg'
+        >>> UnitQuaternion.Rx(90, unit="deg").strline()
+        'quat = (0.7071, 0.7071, 0, 0)'
+        """
+        return trprint(self._rotation(), orient or self._orient, unit, fmt, label, file=None)
+
+    def printline(
+        self,
+        orient: str | None = None,
+        unit: str = "rad",
+        fmt: str = "{:.4g}",
+        label: str = "",
+        file: Any = STDOUT,
+    ) -> str | None:
+        """Print :meth:`strline`'s text, :func:`~posekit.trprint` of the pose.
+
+        Parameters
+        ----------
+        orient, unit, fmt, label
+            As for :meth:`strline`.
+        file : file-like or None
+            As for :func:`~posekit.trprint`: standard output by default, None returns the
+            text instead.
+
+        Returns
+        -------
+        str or None
+
+        Examples
+        --------
+        >>> from posekit import SO3
+        >>> SO3.Rz([0.0, 0.5]).printline(label="R")
+        R: rpy/xyz = (0, 0, 0) rad
+        R: rpy/xyz = (0, 0, 0.5) rad
+        """
+        return trprint(self._rotation(), orient or self._orient, unit, fmt, label, file=file)

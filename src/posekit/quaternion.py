@@ -22,13 +22,17 @@ from typing import Any, ClassVar, overload
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe, finite_scalar
+from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe, unit_factor
 from ._pose import (
     Batched,
+    check_flag,
     check_rotations,
     first_bad,
+    is_scipy_rotation,
     owned_copy,
+    real_scalar,
     scipy_rotation,
+    stacked,
 )
 from ._rotations import (
     NUMBERS,
@@ -36,10 +40,24 @@ from ._rotations import (
     Rotations,
     interp_ends,
     operand_error,
+    overflow_error,
+    points_error,
 )
-from .core.average import angdist, qmean
+from .core.average import qmean
 from .core.interp import qslerp
-from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, qvmul, r2q, xyzw2q
+from .core.quaternions import (
+    q2r,
+    q2tr,
+    q2xyzw,
+    qconj,
+    qinv,
+    qnorm,
+    qqmul,
+    qunit,
+    qvmul,
+    r2q,
+    xyzw2q,
+)
 from .core.random import rand_q
 from .core.rotations import default_atol
 
@@ -112,40 +130,118 @@ class _QuaternionBase(Batched):
         return out
 
 
+def _joined(s: object, v: object, check: bool) -> FloatArray:
+    """Quaternions ``(s, v)`` from scalar parts ``(...)`` and vector parts ``(..., 3)``."""
+    a = as_real(s, "s", finite=check)
+    b = as_shaped(v, "v", (3,), finite=check)
+    try:
+        batch = np.broadcast_shapes(a.shape, b.shape[:-1])
+    except ValueError:
+        raise ValueError(
+            f"s and v: batch shapes {_shape_str(a.shape)} and {_shape_str(b.shape[:-1])} "
+            "do not broadcast"
+        ) from None
+    out = np.empty((*batch, 4), dtype=np.result_type(a, b))
+    out[..., 0] = a
+    out[..., 1:] = b
+    return out
+
+
+def _quaternion_data(
+    x: object, v: object, check: bool, atol: float | None
+) -> tuple[FloatArray, bool]:
+    """A private array ``(..., 4)`` from quaternions, ``(s, v)``, rotations or rotation objects,
+    and whether it is unit by construction.
+
+    Rotation matrices ``(..., 3, 3)``, SO3, SE3 and scipy Rotations give :func:`r2q` (``s >= 0``),
+    validated as by :func:`~posekit.isrot` if ``check``.
+    """
+    if v is not None:
+        return _joined(x, v, check), False
+    if isinstance(x, _QuaternionBase):
+        return x.A, isinstance(x, UnitQuaternion)
+    if isinstance(x, Rotations):  # SO3, SE3: the rotation part
+        return r2q(x._rotation()), True
+    if isinstance(x, Batched):
+        raise TypeError(
+            f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}"
+        )
+    if is_scipy_rotation(x):
+        return xyzw2q(np.asarray(x.as_quat(), dtype=np.float64)), True  # type: ignore[attr-defined]
+    a = as_real(stacked(x, _QuaternionBase), "q", finite=check)
+    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        if check:
+            check_rotations(a, "R", atol)
+        return r2q(a), True
+    if a.ndim < 1 or a.shape[-1] != 4:
+        raise ValueError(
+            "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
+            f"got shape {_shape_str(a.shape)}"
+        )
+    return owned_copy(a, x), False
+
+
 class Quaternion(_QuaternionBase):
     """Quaternions ``[s, x, y, z]``: an immutable batch, shape ``(..., 4)``.
 
+    ``Quaternion(R)`` (the notes' ``q = Quaternion(R)``) holds the unit quaternions
+    ``r2q(R)`` of rotation matrices or rotation objects; such a Quaternion (any of norm 1
+    to within the tolerance) offers ``q.R`` and ``q.plot()``, and ``q.unit()`` makes it a
+    :class:`UnitQuaternion`. The notes' ``q.norm`` is the method ``q.norm()``.
+
     Parameters
     ----------
-    q : array_like, shape (..., 4), or Quaternion or UnitQuaternion, optional
-        Scalar first; none gives the identity ``[1, 0, 0, 0]``.
+    q : array_like, shape (..., 4) or (..., 3, 3); or Quaternion, SO3, SE3; optional
+        Quaternions scalar first; or rotation matrices, an SO3 or an SE3 (its rotation
+        part), a scipy Rotation, to convert with :func:`~posekit.r2q`; or, with ``v``, the
+        scalar parts. A list of quaternion objects is a batch. None gives ``[1, 0, 0, 0]``.
+        An array ``(..., 4, 4)`` reads as quaternions (an SE3 object converts).
+    v : array_like, shape (..., 3), optional
+        The vector parts, ``Quaternion(s, v)`` as in the toolbox; batch shapes broadcast.
+    check : bool
+        Require finite entries, and (for matrices) rotations as :func:`~posekit.isrot`.
+    atol : float, optional
+        Tolerance of the rotation check; default as :func:`~posekit.isrot`.
 
     Raises
     ------
     ValueError
-        For a wrong shape or non-finite entries.
+        For a wrong shape, non-finite entries, or a matrix that is not a rotation.
+    TypeError
+        For another object, or a ``check`` that is not a bool.
 
     Examples
     --------
+    >>> import posekit as pk
     >>> from posekit import Quaternion
     >>> i, j = Quaternion([0, 1, 0, 0]), Quaternion([0, 0, 1, 0])
     >>> print(i * j, i * i, 2 * i + j, sep="\\n")
     0 < 0, 0, 1 >
     -1 < 0, 0, 0 >
     0 < 2, 1, 0 >
+    >>> q = Quaternion(pk.rotz(0.3))
+    >>> print(q, round(float(q.norm()), 12), q.inv().isclose(q.conj()), sep="; ")
+    0.9888 < 0, 0, 0.1494 >; 1.0; True
+    >>> bool(abs(q.R - pk.rotz(0.3)).max() < 1e-15)
+    True
     """
 
     __slots__ = ()
 
-    def __init__(self, q: object = None, /) -> None:
-        if q is None:
+    def __init__(
+        self,
+        q: object = None,
+        v: object = None,
+        /,
+        *,
+        check: bool = True,
+        atol: float | None = None,
+    ) -> None:
+        check = check_flag(check)
+        if q is None and v is None:
             data = self._unit.copy()
-        elif isinstance(q, _QuaternionBase):
-            data = q.A
-        elif isinstance(q, Batched):
-            raise TypeError(f"q: expected an array of shape (..., 4), got a {describe(q)}")
         else:
-            data = owned_copy(as_shaped(q, "q", (4,)), q)
+            data = _quaternion_data(q, v, check, atol)[0]
         data.setflags(write=False)
         self._data = data
 
@@ -167,43 +263,75 @@ class Quaternion(_QuaternionBase):
         >>> Quaternion.from_xyzw([2, 3, 4, 1]).vec
         array([1., 2., 3., 4.])
         """
-        return cls._wrap(xyzw2q(q))
+        return Quaternion._wrap(xyzw2q(q))
+
+    # -- comparison across the two classes ------------------------------------------------
+
+    def __eq__(self, other: object) -> Any:
+        """Exact equality per quaternion; ``q == -q`` only between two unit quaternions."""
+        if isinstance(other, _QuaternionBase) and type(other) is not type(self):
+            return Batched.__eq__(Quaternion._wrap(self._data), Quaternion._wrap(other._data))
+        return Batched.__eq__(self, other)
+
+    def isclose(self, other: object, atol: float | None = None) -> Any:
+        """Whether each quaternion is within ``atol`` of ``other``'s (:meth:`Batched.isclose`).
+
+        Between a Quaternion and a UnitQuaternion the entries are compared (``q`` and
+        ``-q`` differ); between two unit quaternions ``q`` and ``-q`` are one rotation.
+
+        Examples
+        --------
+        >>> from posekit import Quaternion, UnitQuaternion
+        >>> q = UnitQuaternion.Rx(0.3)
+        >>> Quaternion(q).isclose(q), Quaternion(-q).isclose(q), (-q).isclose(q)
+        (True, False, True)
+        """
+        if isinstance(other, _QuaternionBase) and type(other) is not type(self):
+            plain = Quaternion._wrap(self._data)
+            return Batched.isclose(plain, Quaternion._wrap(other._data), atol)
+        return Batched.isclose(self, other, atol)
+
+    # -- ring operations --------------------------------------------------------------------
 
     def __add__(self, other: object) -> Quaternion:
-        if type(other) is not Quaternion:
+        if not isinstance(other, _QuaternionBase):
             return NotImplemented
         return Quaternion._wrap(self._combine(other, "+", np.add))
 
     def __sub__(self, other: object) -> Quaternion:
-        if type(other) is not Quaternion:
+        if not isinstance(other, _QuaternionBase):
             return NotImplemented
         return Quaternion._wrap(self._combine(other, "-", np.subtract))
 
     def __neg__(self) -> Quaternion:
         return Quaternion._wrap(-self._data)
 
-    def __mul__(self, other: object) -> Quaternion:
+    def _scaled(self, k: object) -> Quaternion:
+        return Quaternion._wrap(self._data * real_scalar(k, "scale"))
+
+    def __mul__(self, other: Quaternion | float) -> Quaternion:
         """Hamilton product with a (unit) quaternion, or scaling by a real number."""
         if isinstance(other, _QuaternionBase):
             return Quaternion._wrap(self._combine(other, "*", qqmul))
         if _real_number(other):
-            return Quaternion._wrap(self._data * finite_scalar(other, "scale"))  # type: ignore[arg-type]
+            return self._scaled(other)
         raise TypeError(
-            f"Quaternion * {describe(other)}: expected a Quaternion, a UnitQuaternion or a "
-            "real number"
+            f"{describe(self)} * {describe(other)}: expected a Quaternion, a UnitQuaternion, "
+            "a real number" + (" or points (..., 3)" if isinstance(self, Rotations) else "")
         )
 
     def __rmul__(self, other: object) -> Quaternion:
         if _real_number(other):
-            return self.__mul__(other)
-        raise TypeError(f"{describe(other)} * Quaternion: expected a real number")
+            return self._scaled(other)
+        hint = "; points go on the right, pose * points" if isinstance(other, POINTS) else ""
+        raise TypeError(f"{describe(other)} * {describe(self)}: expected a real number{hint}")
 
     def conj(self) -> Quaternion:
-        """The conjugates ``q* = (s, -v)``, :func:`~posekit.qconj`.
+        """The conjugates ``q* = (s, -v)``, :func:`~posekit.qconj` (unit ones stay unit).
 
         Returns
         -------
-        Quaternion, same batch shape
+        Quaternion (UnitQuaternion for a UnitQuaternion), same batch shape
 
         Examples
         --------
@@ -235,7 +363,7 @@ class Quaternion(_QuaternionBase):
         return Quaternion._wrap(qinv(self._data))
 
     def norm(self) -> Any:
-        """The norms ``|q|``, :func:`~posekit.qnorm`.
+        """The norms ``|q|``, :func:`~posekit.qnorm` (the notes' ``q.norm``).
 
         Returns
         -------
@@ -269,63 +397,99 @@ class Quaternion(_QuaternionBase):
         """
         return UnitQuaternion._wrap(qunit(self._data))
 
+    # -- as rotations (unit norm required) --------------------------------------------------
 
-def _unit_data(x: object, check: bool, atol: float | None) -> FloatArray:
-    """Unit quaternions from quaternions ``(..., 4)`` or rotation matrices ``(..., 3, 3)``."""
-    if not check and type(x) is np.ndarray and x.dtype == np.float64 and x.shape[-1:] == (4,):
-        return x.copy()
-    if isinstance(x, UnitQuaternion):
-        return x.A
-    if isinstance(x, Batched):
-        raise TypeError(
-            f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}; "
-            "convert with R.UnitQuaternion(), T.UnitQuaternion() or q.unit()"
-        )
-    a = as_real(x, "q", finite=check)
-    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        if check:
-            check_rotations(a, "R", atol)
-        return r2q(a)
-    if a.ndim < 1 or a.shape[-1] != 4:
-        raise ValueError(
-            "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(a.shape)}"
-        )
-    if check:
-        _check_unit(a, atol)
-    return owned_copy(a, x)
+    @property
+    def R(self) -> FloatArray:
+        """The rotation matrices :func:`~posekit.q2r`, shape ``(..., 3, 3)``, of quaternions of
+        unit norm (to within the default tolerance; else a ``ValueError``: use ``q.unit().R``)."""
+        _check_unit(self._data, None, "q.R")
+        return q2r(self._data)
+
+    def plot(self, **kwargs: Any) -> Any:
+        """Draw the rotated frames with :func:`posekit.plot.trplot` (needs matplotlib).
+
+        A plain Quaternion must have unit norm (as for :attr:`R`).
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`~posekit.plot.trplot`.
+
+        Returns
+        -------
+        posekit.plot.FrameArtists
+
+        Examples
+        --------
+        >>> from matplotlib.figure import Figure
+        >>> from posekit import UnitQuaternion
+        >>> ax = Figure().add_subplot(projection="3d")
+        >>> len(UnitQuaternion.Rz([0.0, 0.5]).plot(ax=ax, frame="B").frame_labels)
+        2
+        """
+        from .plot import trplot
+
+        return trplot(self.R, **kwargs)
 
 
-def _check_unit(q: FloatArray, atol: float | None) -> None:
+def _check_unit(q: FloatArray, atol: float | None, name: str = "q") -> None:
     """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``."""
     tol = default_atol(q, atol)
     n = np.asarray(qnorm(q))
     if np.any(n == 0.0):
-        raise ValueError(f"q: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}")
+        raise ValueError(
+            f"{name}: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}"
+        )
     bad = np.abs(n - 1.0) > tol
     if np.any(bad):
         i, where = first_bad(bad)
         raise ValueError(
-            f"q: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
+            f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
             f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
         )
 
 
-class UnitQuaternion(_QuaternionBase, Rotations):
+def _unit_data(x: object, v: object, check: bool, atol: float | None) -> FloatArray:
+    """Unit quaternions from quaternions ``(..., 4)``, ``(s, v)``, rotations or objects."""
+    if not check and type(x) is np.ndarray and x.dtype == np.float64 and x.shape[-1:] == (4,):
+        return x.copy()
+    if isinstance(x, UnitQuaternion):
+        return x.A
+    if isinstance(x, Rotations):
+        raise TypeError(
+            f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}; "
+            "convert with R.UnitQuaternion() or T.UnitQuaternion()"
+        )
+    data, unit = _quaternion_data(x, v, check, atol)
+    if check and not unit:
+        _check_unit(data, atol)
+    return data
+
+
+class UnitQuaternion(Quaternion, Rotations):
     """Rotations as unit quaternions ``[s, x, y, z]``: an immutable batch, shape ``(..., 4)``.
+
+    A :class:`Quaternion` whose operations keep the unit norm: ``q1 * q2``, ``-q``,
+    ``q.conj()``, ``q.inv()`` are UnitQuaternions; ``+``, ``-`` and scaling leave the
+    sphere and give a plain Quaternion, as does a product with one.
 
     Parameters
     ----------
-    q : array_like, shape (..., 4) or (..., 3, 3), or UnitQuaternion, optional
+    q : array_like, shape (..., 4) or (..., 3, 3); or UnitQuaternion, Quaternion; optional
         Unit quaternions, scalar first, or rotation matrices to convert (:func:`~posekit.r2q`,
-        ``s >= 0``); none gives the identity. SO3 and SE3 objects convert with
-        ``R.UnitQuaternion()``, a Quaternion with ``q.unit()``.
+        ``s >= 0``), or a scipy Rotation, or with ``v`` the scalar parts; a list of
+        UnitQuaternions is a batch; none gives the identity. SO3 and SE3 objects convert
+        with ``R.UnitQuaternion()``.
+    v : array_like, shape (..., 3), optional
+        The vector parts, ``UnitQuaternion(s, v)`` as in the toolbox (validated, not
+        normalised).
     check : bool
         Validate: ``| |q| - 1 | <= atol`` for quaternions (nothing is normalised silently;
         ``Quaternion(q).unit()`` does it on request), :func:`~posekit.isrot` for matrices.
         False skips this (and the finiteness check).
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default as :func:`~posekit.isrot`.
 
     Raises
     ------
@@ -343,16 +507,26 @@ class UnitQuaternion(_QuaternionBase, Rotations):
     array([0., 1., 0.])
     >>> q == UnitQuaternion(-q.vec), SO3(q).isclose(SO3.Rz(90, unit="deg"))
     (True, True)
+    >>> type(q + q).__name__, type(q * q).__name__, round(float((2 * q).norm()), 12)
+    ('Quaternion', 'UnitQuaternion', 2.0)
     """
 
     __slots__ = ()
     _double_cover = True
     _brackets = ("<<", ">>")
+    _orient = "quat"
 
     def __init__(
-        self, q: object = None, /, *, check: bool = True, atol: float | None = None
+        self,
+        q: object = None,
+        v: object = None,
+        /,
+        *,
+        check: bool = True,
+        atol: float | None = None,
     ) -> None:
-        data = self._unit.copy() if q is None else _unit_data(q, check, atol)
+        check = check_flag(check)
+        data = self._unit.copy() if q is None and v is None else _unit_data(q, v, check, atol)
         data.setflags(write=False)
         self._data = data
 
@@ -415,6 +589,40 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         """The rotation matrices, :func:`~posekit.q2r`, shape ``(..., 3, 3)``."""
         return q2r(self._data)
 
+    def SO3(self) -> Any:
+        """The rotations as an :class:`~posekit.SO3`, :func:`~posekit.q2r`.
+
+        Returns
+        -------
+        SO3, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import SO3, UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).SO3().isclose(SO3.Rx(0.3))
+        True
+        """
+        from .so3 import SO3
+
+        return SO3._wrap(q2r(self._data))
+
+    def SE3(self) -> Any:
+        """The rotations as pure-rotation :class:`~posekit.SE3` transforms, :func:`~posekit.q2tr`.
+
+        Returns
+        -------
+        SE3, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import SE3, UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).SE3().isclose(SE3.Rx(0.3))
+        True
+        """
+        from .se3 import SE3
+
+        return SE3._wrap(q2tr(self._data))
+
     def inv(self) -> UnitQuaternion:
         """The inverse rotations, the conjugates ``(s, -v)`` (:func:`~posekit.qconj`).
 
@@ -431,32 +639,54 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         """
         return UnitQuaternion._wrap(qconj(self._data))
 
-    @overload
+    def conj(self) -> UnitQuaternion:
+        """The conjugates ``(s, -v)``, the inverse rotations (:func:`~posekit.qconj`).
+
+        Returns
+        -------
+        UnitQuaternion, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).conj() == UnitQuaternion.Rx(-0.3)
+        True
+        """
+        return UnitQuaternion._wrap(qconj(self._data))
+
+    def __neg__(self) -> UnitQuaternion:
+        return UnitQuaternion._wrap(-self._data)
+
+    @overload  # type: ignore[override]
     def __mul__(self, other: UnitQuaternion) -> UnitQuaternion: ...
 
     @overload
-    def __mul__(self, other: Quaternion) -> Quaternion: ...
+    def __mul__(self, other: Quaternion | float) -> Quaternion: ...
 
     @overload
     def __mul__(self, other: FloatArray | list[Any] | tuple[Any, ...]) -> FloatArray: ...
 
     def __mul__(self, other: Any) -> Any:
-        """Hamilton product, or rotate vectors ``(..., 3)`` (:func:`~posekit.qvmul`)."""
+        """Hamilton product, scaling (a Quaternion), or rotate points ``(..., 3)``."""
         t = type(other)
         if t is UnitQuaternion or t is Quaternion:
             return t._wrap(self._combine(other, "*", qqmul))
         if isinstance(other, POINTS):
-            return qvmul(self._data, other)
-        raise operand_error(self, "*", other)
+            try:
+                return qvmul(self._data, other)
+            except ValueError as exc:
+                raise points_error(exc, other) from None
+            except OverflowError:
+                raise overflow_error("points") from None
+        if isinstance(other, Batched) or not _real_number(other):
+            raise operand_error(self, "*", other)
+        return self._scaled(other)
 
     def __matmul__(self, other: UnitQuaternion) -> UnitQuaternion:
         """Compose, the same as ``*`` between two unit quaternions."""
         if type(other) is UnitQuaternion:
             return UnitQuaternion._wrap(self._combine(other, "@", qqmul))
         raise operand_error(self, "@", other)
-
-    def __rmul__(self, other: object) -> Any:
-        raise operand_error(other, "*", self)
 
     def __rmatmul__(self, other: object) -> Any:
         raise operand_error(other, "@", self)
@@ -500,7 +730,10 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         return qqmul(qconj(a), b)[..., 0]
 
     def angle(self, other: UnitQuaternion, unit: str = "rad") -> Any:
-        """The angle of the rotation between them, in ``[0, π]`` (:func:`~posekit.angdist`).
+        """The angle of the rotation between them, ``2 atan2(|v|, |s|)`` of ``q1* q2``.
+
+        In ``[0, π]``, computed from the quaternions (no matrices): exact to rounding near 0
+        and near π, blind to the sign of either quaternion.
 
         Parameters
         ----------
@@ -518,10 +751,14 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         >>> round(float(UnitQuaternion.Rx(0.1).angle(UnitQuaternion.Rx(0.4))), 15)
         0.3
         """
+        f = unit_factor(unit)
         a, b = self._pair(other, "angle")
-        return angdist(q2r(a), q2r(b), unit)
+        r = qqmul(qconj(a), b)
+        n = np.hypot(np.hypot(r[..., 1], r[..., 2]), r[..., 3])
+        theta = 2.0 * np.arctan2(n, np.abs(r[..., 0]))
+        return theta / f if f != 1.0 else theta
 
-    def interp(self, other: object, s: object = None) -> UnitQuaternion:
+    def interp(self, other: object, s: object = None, *, n: int | None = None) -> UnitQuaternion:
         """Spherical linear interpolation, the shorter way round (:func:`~posekit.qslerp`).
 
         ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω``; ``interp(s)`` with one
@@ -552,7 +789,7 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         >>> UnitQuaternion().interp(UnitQuaternion.Rz(1.0), 0.25).isclose(UnitQuaternion.Rz(0.25))
         True
         """
-        a, b, t = interp_ends(self, other, s)
+        a, b, t = interp_ends(self, other, s, n)
         return UnitQuaternion._wrap(qslerp(a, b, t))
 
     def mean(self, weights: object = None, axis: int | None = None) -> UnitQuaternion:
@@ -632,27 +869,3 @@ class UnitQuaternion(_QuaternionBase, Rotations):
                 f"rotation: expected a scipy.spatial.transform.Rotation, got {describe(rotation)}"
             )
         return cls._wrap(xyzw2q(np.asarray(rotation.as_quat(), dtype=np.float64)))
-
-    def plot(self, **kwargs: Any) -> Any:
-        """Draw the rotated frames with :func:`posekit.plot.trplot` (needs matplotlib).
-
-        Parameters
-        ----------
-        **kwargs
-            Passed to :func:`~posekit.plot.trplot`.
-
-        Returns
-        -------
-        posekit.plot.FrameArtists
-
-        Examples
-        --------
-        >>> from matplotlib.figure import Figure
-        >>> from posekit import UnitQuaternion
-        >>> ax = Figure().add_subplot(projection="3d")
-        >>> len(UnitQuaternion.Rz([0.0, 0.5]).plot(ax=ax, frame="B").frame_labels)
-        2
-        """
-        from .plot import trplot
-
-        return trplot(q2r(self._data), **kwargs)

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
-from ._pose import check_rotations, first_bad
+from ._pose import Batched, check_flag, check_rotations, first_bad, stacked
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
 from .core.rotations import default_atol
@@ -65,6 +65,17 @@ def _rotation_in(R: object, check: bool, atol: float | None) -> FloatArray:
     return matrix_data(R, "R", (3, 3), check, atol)
 
 
+def _rotation_shaped(x: object) -> bool:
+    """Whether ``x`` (not a pose object) has the shape ``(..., 3, 3)`` of rotation matrices."""
+    if isinstance(x, Batched) or (isinstance(x, (list, tuple)) and not x):
+        return False
+    try:
+        shape = np.shape(stacked(x, SE3))  # type: ignore[call-overload]
+    except (ValueError, TypeError):
+        return False
+    return len(shape) >= 2 and shape[-2:] == (3, 3)
+
+
 def _scipy_rigid_transform() -> Any:
     from scipy.spatial import transform  # type: ignore[import-untyped]
 
@@ -85,8 +96,9 @@ class SE3(MatrixPose):
     Parameters
     ----------
     T : array_like, shape (..., 4, 4) or SE3; or SO3, UnitQuaternion or array (..., 3, 3)
-        Transforms; or, with ``t`` (or alone, for a pure rotation), the rotation part.
-        None (and no ``t``) gives the identity.
+        Transforms (a list of SE3 objects or of arrays is a batch); or, with ``t`` (or
+        alone, for a pure rotation ``[[R, 0], [0, 1]]``), the rotation part. None (and no
+        ``t``) gives the identity.
     t : array_like, shape (..., 3), optional
         Translation; its batch shape broadcasts with the rotation's.
     check : bool
@@ -102,7 +114,7 @@ class SE3(MatrixPose):
         For a wrong shape, non-finite entries, batch shapes that do not broadcast, or
         (``check``) a matrix that is not a rigid transform: the message says by how much.
     TypeError
-        For an SE3 or another object as the rotation.
+        For an SE3 or another object as the rotation, or a ``check`` that is not a bool.
 
     Examples
     --------
@@ -115,6 +127,8 @@ class SE3(MatrixPose):
      [ 0.      0.      0.      1.    ]]
     >>> T.isclose(SE3(SO3.Rx(0.3), T.t)), T * [0, 0, 0]
     (True, array([1.        , 1.02411236, 3.45704988]))
+    >>> SE3(SO3.Rx(0.3)) == SE3(SO3.Rx(0.3).A) == SE3.Rx(0.3), SE3([SE3.Tx(1), SE3.Ty(2)]).shape
+    (True, (2,))
     >>> print(SE3.Tx([1, 2]))
     [0]: t = (1, 0, 0); rpy/xyz = (0, 0, 0) rad
     [1]: t = (2, 0, 0); rpy/xyz = (0, 0, 0) rad
@@ -135,7 +149,8 @@ class SE3(MatrixPose):
         check: bool = True,
         atol: float | None = None,
     ) -> None:
-        if t is None and type(T) is np.ndarray:
+        check = check_flag(check)
+        if t is None and type(T) is np.ndarray and T.shape[-2:] != (3, 3):
             data = matrix_data(T, "T", (4, 4), check, atol, check_transforms)
         elif t is not None:
             data = rt2tr(_rotation_in(T, check, atol), t)
@@ -143,10 +158,10 @@ class SE3(MatrixPose):
             data = self._unit.copy()
         elif isinstance(T, SE3):
             data = T.A
-        elif isinstance(T, (SO3, UnitQuaternion)):
+        elif isinstance(T, (SO3, UnitQuaternion)) or _rotation_shaped(T):
             data = r2t(_rotation_in(T, check, atol))
         else:
-            data = matrix_data(T, "T", (4, 4), check, atol, check_transforms)
+            data = matrix_data(stacked(T, SE3), "T", (4, 4), check, atol, check_transforms)
         data.setflags(write=False)
         self._data = data
 
@@ -377,6 +392,7 @@ class SE3(MatrixPose):
         >>> SE3.from_tq(*T.to_tq()).isclose(T)
         array([ True,  True,  True,  True])
         """
+        check = check_flag(check)
         quat = UnitQuaternion(as_shaped(q, "q", (4,), finite=check), check=check, atol=atol)
         return cls._wrap(rt2tr(q2r(quat.A), t))
 
@@ -416,10 +432,14 @@ class SE3(MatrixPose):
         >>> SE3.from_3x4(T.to_3x4()) == T
         True
         """
+        check = check_flag(check)
         m = as_shaped(M, "M", (3, 4), finite=check)
         if check:
             check_rotations(m[..., :3], "M", atol, "rows [R | t] with a rotation R")
-        return cls._wrap(rt2tr(m[..., :3], m[..., 3]))
+        out = np.zeros((*m.shape[:-2], 4, 4), dtype=m.dtype)
+        out[..., :3, :] = m
+        out[..., 3, 3] = 1.0
+        return cls._wrap(out)
 
     def to_scipy(self) -> Any:
         """A ``scipy.spatial.transform.RigidTransform`` (scipy >= 1.16; imports scipy).

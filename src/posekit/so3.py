@@ -28,15 +28,20 @@ import numpy as np
 from ._checks import FloatArray, _shape_str, as_shaped, describe
 from ._pose import (
     Batched,
+    check_flag,
     check_rotations,
+    is_scipy_rotation,
     owned_copy,
     scipy_rotation,
+    stacked,
 )
 from ._rotations import (
     POINTS,
     Rotations,
     interp_ends,
     operand_error,
+    overflow_error,
+    points_error,
 )
 from .core.average import angdist, trmean
 from .core.interp import trinterp
@@ -159,7 +164,12 @@ class MatrixPose(Rotations):
             obj._data = out
             return obj
         if isinstance(other, POINTS):
-            return homtrans(self._data, other)
+            try:
+                return homtrans(self._data, other)
+            except ValueError as exc:
+                raise points_error(exc, other) from None
+            except OverflowError:
+                raise overflow_error("points") from None
         raise operand_error(self, "*", other)
 
     def __matmul__(self: _M, other: _M) -> _M:
@@ -259,12 +269,14 @@ class MatrixPose(Rotations):
         """
         return trlog(self._data, twist)
 
-    def interp(self: _M, other: object, s: object = None) -> _M:
+    def interp(self: _M, other: object, s: object = None, *, n: int | None = None) -> _M:
         """Interpolate along the geodesic: rotation by slerp, translation linearly.
 
         ``T(s) = [[R0 (R0ᵀ R1)^s, (1 - s) t0 + s t1], [0, 1]]`` (:func:`~posekit.trinterp`),
         exactly ``self`` at ``s = 0`` and ``other`` at ``s = 1``. ``interp(s)`` with one
-        argument goes from the identity to ``self``.
+        argument goes from the identity to ``self``. The toolbox's number of steps is
+        ``n=``: ``interp(other, n=5)`` gives 5 poses from ``self`` to ``other`` inclusive,
+        ``s = linspace(0, 1, n)``; an integer ``s > 1`` is an error, not a fraction.
 
         Parameters
         ----------
@@ -273,7 +285,9 @@ class MatrixPose(Rotations):
         s : float or array_like, shape (...)
             Fraction of the way; broadcasts against the batch shape (one pose and ``s`` of
             shape (50,) give 50 poses; for every ``s`` against every pose pass
-            ``s[..., None]``). Values outside [0, 1] extrapolate.
+            ``s[..., None]``). Float values outside [0, 1] extrapolate along the geodesic.
+        n : int, optional
+            Instead of ``s``: the number of poses, ``s = linspace(0, 1, n)``.
 
         Returns
         -------
@@ -282,9 +296,10 @@ class MatrixPose(Rotations):
         Raises
         ------
         TypeError
-            For ``other`` of another class, or a pose alone without ``s``.
+            For ``other`` of another class, a pose alone without ``s`` or ``n``, or both.
         ValueError
-            For batch shapes that do not broadcast, or non-finite ``s``.
+            For batch shapes that do not broadcast, non-finite ``s``, an integer ``s > 1``
+            (pass ``n=`` or ``np.linspace(0, 1, n)``) or an ``n`` that is not positive.
 
         Examples
         --------
@@ -295,8 +310,10 @@ class MatrixPose(Rotations):
         True
         >>> T.interp(np.linspace(0, 1, 5)).shape
         (5,)
+        >>> bool(all(SE3().interp(T, n=5) == SE3().interp(T, np.linspace(0, 1, 5))))
+        True
         """
-        a, b, t = interp_ends(self, other, s)
+        a, b, t = interp_ends(self, other, s, n)
         return type(self)._wrap(trinterp(a, b, t))
 
     def mean(self: _M, weights: object = None, axis: int | None = None) -> _M:
@@ -434,8 +451,9 @@ class SO3(MatrixPose):
 
     Parameters
     ----------
-    R : array_like, shape (..., 3, 3), or SO3 or UnitQuaternion, optional
-        Rotation matrices, or unit quaternions to convert; none gives the identity.
+    R : array_like, shape (..., 3, 3), or SO3, UnitQuaternion or scipy Rotation, optional
+        Rotation matrices, or unit quaternions or a scipy Rotation to convert; a list of
+        SO3 objects (or of arrays) is a batch; none gives the identity.
     check : bool
         Validate the matrices: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``
         (:func:`~posekit.isrot`). False skips this (and the finiteness check): the
@@ -449,7 +467,8 @@ class SO3(MatrixPose):
         For a wrong shape, non-finite entries, or (``check``) a matrix that is not a
         rotation: the message gives ``max |RᵀR - I|`` and ``det R``.
     TypeError
-        For an SE3 or another object (convert with ``T.SO3()``).
+        For an SE3 or another object (convert with ``T.SO3()``), or a ``check`` that is
+        not a bool.
 
     Examples
     --------
@@ -475,6 +494,7 @@ class SO3(MatrixPose):
         self, R: object = None, /, *, check: bool = True, atol: float | None = None
     ) -> None:
         data: FloatArray
+        check = check_flag(check)
         if type(R) is np.ndarray:
             data = matrix_data(R, "R", (3, 3), check, atol)
         elif R is None:
@@ -483,8 +503,10 @@ class SO3(MatrixPose):
             data = R.A
         elif isinstance(R, UnitQuaternion):
             data = q2r(R.A)
+        elif is_scipy_rotation(R):
+            data = np.array(R.as_matrix(), dtype=np.float64)  # type: ignore[attr-defined]
         else:
-            data = matrix_data(R, "R", (3, 3), check, atol)
+            data = matrix_data(stacked(R, SO3), "R", (3, 3), check, atol)
         data.setflags(write=False)
         self._data = data
 

@@ -36,10 +36,9 @@ from ._checks import (
     as_shaped,
     broadcast_shapes,
     describe,
-    finite_scalar,
     raise_where,
 )
-from ._pose import Batched, owned_copy
+from ._pose import Batched, owned_copy, real_scalar
 from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.rotations import default_atol, skewa, vexa
 from .se3 import SE3
@@ -307,7 +306,7 @@ class Twist3(Batched):
         if theta is None:
             return SE3._wrap(trexp(self._data))
         if type(theta) in FAST_SCALARS:
-            return SE3._wrap(trexp(finite_scalar(theta, "theta") * self._data))  # type: ignore[arg-type]
+            return SE3._wrap(trexp(real_scalar(theta, "theta") * self._data))
         t = as_real(theta, "theta")
         broadcast_shapes(t.shape, self.shape, ("theta", "the twists"))
         return SE3._wrap(trexp(t[..., None] * self._data))
