@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import posekit as pk
@@ -111,7 +111,9 @@ def test_objects_own_their_data(path: str, wrap: str) -> None:
     st.integers(0, 3),
 )
 def test_batches_own_their_data(wrap: str, path: str, n: int) -> None:
-    """The same for batches of any length (including empty ones)."""
+    """The same for batches of any length (including empty ones, but for an empty list,
+    which has no trailing shape to read)."""
+    assume(not (wrap == "list" and n == 0))
     value, construct = PATHS[path]
     stack = np.broadcast_to(value, (n, *value.shape)).copy()
     arg, buffer = WRAPPERS[wrap](stack)

@@ -167,12 +167,15 @@ def _quaternion_data(
             f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}"
         )
     if is_scipy_rotation(x):
-        return xyzw2q(np.asarray(x.as_quat(), dtype=np.float64)), True  # type: ignore[attr-defined]
-    a = as_real(stacked(x, _QuaternionBase), "q", finite=check)
+        xyzw = x.as_quat(canonical=True)  # type: ignore[attr-defined]
+        return xyzw2q(np.asarray(xyzw, dtype=np.float64)), True
+    a = as_real(stacked(x, _QuaternionBase), "q", finite=False)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         if check:
-            check_rotations(a, "R", atol)
+            check_rotations(as_real(a, "R"), "R", atol)
         return r2q(a), True
+    if check:
+        as_real(a, "q")
     if a.ndim < 1 or a.shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
@@ -758,19 +761,25 @@ class UnitQuaternion(Quaternion, Rotations):
         theta = 2.0 * np.arctan2(n, np.abs(r[..., 0]))
         return theta / f if f != 1.0 else theta
 
-    def interp(self, other: object, s: object = None, *, n: int | None = None) -> UnitQuaternion:
+    def interp(
+        self, other: object = None, s: object = None, *, n: int | None = None
+    ) -> UnitQuaternion:
         """Spherical linear interpolation, the shorter way round (:func:`~posekit.qslerp`).
 
         ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω``; ``interp(s)`` with one
         argument goes from the identity to ``self``. ``s`` broadcasts against the batch
         shape, as for :meth:`SO3.interp <posekit.SO3.interp>`. The ends are ``self`` and
-        ``other`` (or ``-other``) to within the 1 ulp of qslerp's normalisation.
+        ``other`` (or ``-other``) to within the 1 ulp of qslerp's normalisation. The
+        toolbox's number of steps is ``n=`` (``s = linspace(0, 1, n)``); an integer
+        ``s > 1`` is an error; a float ``s`` outside [0, 1] extrapolates.
 
         Parameters
         ----------
         other : UnitQuaternion
             The end; batch shapes broadcast.
         s : float or array_like, shape (...)
+        n : int, optional
+            Instead of ``s``: the number of rotations, ends included.
 
         Returns
         -------
@@ -779,9 +788,11 @@ class UnitQuaternion(Quaternion, Rotations):
         Raises
         ------
         TypeError
-            For ``other`` of another class, or a quaternion alone without ``s``.
+            For ``other`` of another class, a quaternion alone without ``s`` or ``n``, or
+            both.
         ValueError
-            For batch shapes that do not broadcast, or non-finite ``s``.
+            For batch shapes that do not broadcast, non-finite ``s``, an integer ``s > 1``
+            or an ``n`` that is not positive.
 
         Examples
         --------

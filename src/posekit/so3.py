@@ -269,7 +269,7 @@ class MatrixPose(Rotations):
         """
         return trlog(self._data, twist)
 
-    def interp(self: _M, other: object, s: object = None, *, n: int | None = None) -> _M:
+    def interp(self: _M, other: object = None, s: object = None, *, n: int | None = None) -> _M:
         """Interpolate along the geodesic: rotation by slerp, translation linearly.
 
         ``T(s) = [[R0 (R0ᵀ R1)^s, (1 - s) t0 + s t1], [0, 1]]`` (:func:`~posekit.trinterp`),
