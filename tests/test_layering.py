@@ -38,6 +38,7 @@ ORDER = [
     "printing",
     "_pose",
     "_rotations",
+    "_quaternion",
     "quaternion",
     "so3",
     "se3",

@@ -1,0 +1,424 @@
+"""Quaternion: batches of quaternions ``[s, x, y, z]``, scalar first, and their algebra.
+
+Glossary
+--------
+Quaternion
+    Any quaternion: ``+``, ``-``, the Hamilton product ``*`` (:func:`~posekit.qqmul`) and
+    scaling by a number; ``conj``, ``inv``, ``norm``, ``unit``. One of unit norm (as
+    ``Quaternion(R)`` of rotation matrices gives) also has ``R`` and ``plot()``.
+UnitQuaternion
+    The subclass of rotations, in :mod:`posekit.quaternion`: whatever leaves the unit
+    sphere (``+``, ``-``, scaling, a product with a plain Quaternion) is a Quaternion.
+comparison
+    ``==`` and ``isclose`` between the two classes compare entries (``q`` and ``-q``
+    differ); between two unit quaternions ``q`` and ``-q`` are one rotation.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe
+from ._pose import (
+    Batched,
+    check_flag,
+    check_rotations,
+    first_bad,
+    is_scipy_rotation,
+    owned_copy,
+    real_scalar,
+    stacked,
+)
+from ._rotations import NUMBERS, POINTS, Rotations
+from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
+from .core.rotations import default_atol
+
+__all__ = ["Quaternion"]
+
+
+def real_number(k: object) -> bool:
+    """Whether ``k`` is a real number that scales a quaternion (not a bool or complex)."""
+    return isinstance(k, NUMBERS) and not isinstance(
+        k, (bool, complex, np.bool_, np.complexfloating)
+    )
+
+
+def _joined(s: object, v: object, check: bool) -> FloatArray:
+    """Quaternions ``(s, v)`` from scalar parts ``(...)`` and vector parts ``(..., 3)``."""
+    a = as_real(s, "s", finite=check)
+    b = as_shaped(v, "v", (3,), finite=check)
+    try:
+        batch = np.broadcast_shapes(a.shape, b.shape[:-1])
+    except ValueError:
+        raise ValueError(
+            f"s and v: batch shapes {_shape_str(a.shape)} and {_shape_str(b.shape[:-1])} "
+            "do not broadcast"
+        ) from None
+    out = np.empty((*batch, 4), dtype=np.result_type(a, b))
+    out[..., 0] = a
+    out[..., 1:] = b
+    return out
+
+
+def quaternion_data(
+    x: object, v: object, check: bool, atol: float | None
+) -> tuple[FloatArray, bool]:
+    """A private array ``(..., 4)`` from quaternions, ``(s, v)``, rotations or rotation objects,
+    and whether it is unit by construction.
+
+    Rotation matrices ``(..., 3, 3)``, SO3, SE3 and scipy Rotations give :func:`r2q` (``s >= 0``),
+    validated as by :func:`~posekit.isrot` if ``check``.
+    """
+    if v is not None:
+        return _joined(x, v, check), False
+    if isinstance(x, Quaternion):
+        return x.A, x._double_cover
+    if isinstance(x, Rotations):  # SO3, SE3: the rotation part
+        return r2q(x._rotation()), True
+    if isinstance(x, Batched):
+        raise TypeError(
+            f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}"
+        )
+    if is_scipy_rotation(x):
+        xyzw = x.as_quat(canonical=True)  # type: ignore[attr-defined]
+        return xyzw2q(np.asarray(xyzw, dtype=np.float64)), True
+    a = as_real(stacked(x, Quaternion), "q", finite=False)
+    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
+        if check:
+            check_rotations(as_real(a, "R"), "R", atol)
+        return r2q(a), True
+    if check:
+        as_real(a, "q")
+    if a.ndim < 1 or a.shape[-1] != 4:
+        raise ValueError(
+            "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
+            f"got shape {_shape_str(a.shape)}"
+        )
+    return owned_copy(a, x), False
+
+
+class Quaternion(Batched):
+    """Quaternions ``[s, x, y, z]``: an immutable batch, shape ``(..., 4)``.
+
+    ``Quaternion(R)`` (the notes' ``q = Quaternion(R)``) holds the unit quaternions
+    ``r2q(R)`` of rotation matrices or rotation objects; such a Quaternion (any of norm 1
+    to within the tolerance) offers ``q.R`` and ``q.plot()``, and ``q.unit()`` makes it a
+    :class:`UnitQuaternion`. The notes' ``q.norm`` is the method ``q.norm()``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4) or (..., 3, 3); or Quaternion, SO3, SE3; optional
+        Quaternions scalar first; or rotation matrices, an SO3 or an SE3 (its rotation
+        part), a scipy Rotation, to convert with :func:`~posekit.r2q`; or, with ``v``, the
+        scalar parts. A list of quaternion objects is a batch. None gives ``[1, 0, 0, 0]``.
+        An array ``(..., 4, 4)`` reads as quaternions (an SE3 object converts).
+    v : array_like, shape (..., 3), optional
+        The vector parts, ``Quaternion(s, v)`` as in the toolbox; batch shapes broadcast.
+    check : bool
+        Require finite entries, and (for matrices) rotations as :func:`~posekit.isrot`.
+    atol : float, optional
+        Tolerance of the rotation check; default as :func:`~posekit.isrot`.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, non-finite entries, or a matrix that is not a rotation.
+    TypeError
+        For another object, or a ``check`` that is not a bool.
+
+    Examples
+    --------
+    >>> import posekit as pk
+    >>> from posekit import Quaternion
+    >>> i, j = Quaternion([0, 1, 0, 0]), Quaternion([0, 0, 1, 0])
+    >>> print(i * j, i * i, 2 * i + j, sep="\\n")
+    0 < 0, 0, 1 >
+    -1 < 0, 0, 0 >
+    0 < 2, 1, 0 >
+    >>> q = Quaternion(pk.rotz(0.3))
+    >>> print(q, round(float(q.norm()), 12), q.inv().isclose(q.conj()), sep="; ")
+    0.9888 < 0, 0, 0.1494 >; 1.0; True
+    >>> bool(abs(q.R - pk.rotz(0.3)).max() < 1e-15)
+    True
+    """
+
+    __slots__ = ()
+    _trail = (4,)
+    _unit = np.array([1.0, 0.0, 0.0, 0.0])
+    _brackets: ClassVar[tuple[str, str]] = ("<", ">")
+
+    @property
+    def s(self) -> Any:
+        """The scalar part, shape ``(...)`` (a scalar for one quaternion)."""
+        return self._data[..., 0][()]
+
+    @property
+    def v(self) -> FloatArray:
+        """The vector part ``(x, y, z)``, shape ``(..., 3)``."""
+        return self._data[..., 1:]
+
+    @property
+    def vec(self) -> FloatArray:
+        """The quaternions as ``[s, x, y, z]``, shape ``(..., 4)`` (read-only)."""
+        return self._data
+
+    def to_xyzw(self) -> FloatArray:
+        """The quaternions scalar last, ``[x, y, z, s]`` (scipy, ROS), :func:`~posekit.q2xyzw`.
+
+        Returns
+        -------
+        ndarray, shape (..., 4)
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> Quaternion([1, 2, 3, 4]).to_xyzw()
+        array([2., 3., 4., 1.])
+        """
+        return q2xyzw(self._data)
+
+    def _line(self, q: list[float]) -> str:
+        left, right = self._brackets
+        s, x, y, z = (f"{c + 0.0:.4g}" for c in q)
+        return f"{s} {left} {x}, {y}, {z} {right}"
+
+    def _str_single(self) -> str:
+        return self._line(self._data.tolist())
+
+    def _str_lines(self, flat: FloatArray) -> list[str]:
+        return [self._line(q) for q in flat.tolist()]
+
+    def _combine(self, other: Quaternion, op: str, f: Any) -> FloatArray:
+        try:
+            out: FloatArray = f(self._data, other._data)
+        except ValueError:
+            raise ValueError(
+                f"{describe(self)} {op} {describe(other)}: batch shapes "
+                f"{_shape_str(self.shape)} and {_shape_str(other.shape)} do not broadcast"
+            ) from None
+        return out
+
+    def __init__(
+        self,
+        q: object = None,
+        v: object = None,
+        /,
+        *,
+        check: bool = True,
+        atol: float | None = None,
+    ) -> None:
+        check = check_flag(check)
+        if q is None and v is None:
+            data = self._unit.copy()
+        else:
+            data = quaternion_data(q, v, check, atol)[0]
+        data.setflags(write=False)
+        self._data = data
+
+    @classmethod
+    def from_xyzw(cls, q: object) -> Quaternion:
+        """From scalar-last quaternions ``[x, y, z, s]``, :func:`~posekit.xyzw2q`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., 4)
+
+        Returns
+        -------
+        Quaternion
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> Quaternion.from_xyzw([2, 3, 4, 1]).vec
+        array([1., 2., 3., 4.])
+        """
+        return Quaternion._wrap(xyzw2q(q))
+
+    # -- comparison across the two classes ------------------------------------------------
+
+    def __eq__(self, other: object) -> Any:
+        """Exact equality per quaternion; ``q == -q`` only between two unit quaternions."""
+        if isinstance(other, Quaternion) and type(other) is not type(self):
+            return Batched.__eq__(Quaternion._wrap(self._data), Quaternion._wrap(other._data))
+        return Batched.__eq__(self, other)
+
+    def isclose(self, other: object, atol: float | None = None) -> Any:
+        """Whether each quaternion is within ``atol`` of ``other``'s (:meth:`Batched.isclose`).
+
+        Between a Quaternion and a UnitQuaternion the entries are compared (``q`` and
+        ``-q`` differ); between two unit quaternions ``q`` and ``-q`` are one rotation.
+
+        Examples
+        --------
+        >>> from posekit import Quaternion, UnitQuaternion
+        >>> q = UnitQuaternion.Rx(0.3)
+        >>> Quaternion(q).isclose(q), Quaternion(-q).isclose(q), (-q).isclose(q)
+        (True, False, True)
+        """
+        if isinstance(other, Quaternion) and type(other) is not type(self):
+            plain = Quaternion._wrap(self._data)
+            return Batched.isclose(plain, Quaternion._wrap(other._data), atol)
+        return Batched.isclose(self, other, atol)
+
+    # -- ring operations --------------------------------------------------------------------
+
+    def __add__(self, other: object) -> Quaternion:
+        if not isinstance(other, Quaternion):
+            return NotImplemented
+        return Quaternion._wrap(self._combine(other, "+", np.add))
+
+    def __sub__(self, other: object) -> Quaternion:
+        if not isinstance(other, Quaternion):
+            return NotImplemented
+        return Quaternion._wrap(self._combine(other, "-", np.subtract))
+
+    def __neg__(self) -> Quaternion:
+        return Quaternion._wrap(-self._data)
+
+    def _scaled(self, k: object) -> Quaternion:
+        return Quaternion._wrap(self._data * real_scalar(k, "scale"))
+
+    def __mul__(self, other: Quaternion | float) -> Quaternion:
+        """Hamilton product with a (unit) quaternion, or scaling by a real number."""
+        if isinstance(other, Quaternion):
+            return Quaternion._wrap(self._combine(other, "*", qqmul))
+        if real_number(other):
+            return self._scaled(other)
+        raise TypeError(
+            f"{describe(self)} * {describe(other)}: expected a Quaternion, a UnitQuaternion, "
+            "a real number" + (" or points (..., 3)" if isinstance(self, Rotations) else "")
+        )
+
+    def __rmul__(self, other: object) -> Quaternion:
+        if real_number(other):
+            return self._scaled(other)
+        hint = "; points go on the right, pose * points" if isinstance(other, POINTS) else ""
+        raise TypeError(f"{describe(other)} * {describe(self)}: expected a real number{hint}")
+
+    def conj(self) -> Quaternion:
+        """The conjugates ``q* = (s, -v)``, :func:`~posekit.qconj` (unit ones stay unit).
+
+        Returns
+        -------
+        Quaternion (UnitQuaternion for a UnitQuaternion), same batch shape
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> Quaternion([1, 2, 3, 4]).conj().vec
+        array([ 1., -2., -3., -4.])
+        """
+        return Quaternion._wrap(qconj(self._data))
+
+    def inv(self) -> Quaternion:
+        """The inverses ``q⁻¹ = q* / |q|²``, :func:`~posekit.qinv`.
+
+        Returns
+        -------
+        Quaternion, same batch shape
+
+        Raises
+        ------
+        ValueError
+            For a zero quaternion.
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> q = Quaternion([1, 2, 3, 4])
+        >>> (q * q.inv()).isclose(Quaternion())
+        True
+        """
+        return Quaternion._wrap(qinv(self._data))
+
+    def norm(self) -> Any:
+        """The norms ``|q|``, :func:`~posekit.qnorm` (the notes' ``q.norm``).
+
+        Returns
+        -------
+        float or ndarray, shape (...)
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> float(Quaternion([1, 1, 1, 1]).norm())
+        2.0
+        """
+        return qnorm(self._data)
+
+    def unit(self) -> Any:
+        """The unit quaternions ``q / |q|``, :func:`~posekit.qunit`.
+
+        Returns
+        -------
+        UnitQuaternion, same batch shape
+
+        Raises
+        ------
+        ValueError
+            For a zero quaternion.
+
+        Examples
+        --------
+        >>> from posekit import Quaternion
+        >>> Quaternion([0, 0, 0, 2]).unit()
+        UnitQuaternion(array([0.0, 0.0, 0.0, 1.0]))
+        """
+        from .quaternion import UnitQuaternion
+
+        return UnitQuaternion._wrap(qunit(self._data))
+
+    # -- as rotations (unit norm required) --------------------------------------------------
+
+    @property
+    def R(self) -> FloatArray:
+        """The rotation matrices :func:`~posekit.q2r`, shape ``(..., 3, 3)``, of quaternions of
+        unit norm (to within the default tolerance; else a ``ValueError``: use ``q.unit().R``)."""
+        check_unit(self._data, None, "q.R")
+        return q2r(self._data)
+
+    def plot(self, **kwargs: Any) -> Any:
+        """Draw the rotated frames with :func:`posekit.plot.trplot` (needs matplotlib).
+
+        A plain Quaternion must have unit norm (as for :attr:`R`).
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :func:`~posekit.plot.trplot`.
+
+        Returns
+        -------
+        posekit.plot.FrameArtists
+
+        Examples
+        --------
+        >>> from matplotlib.figure import Figure
+        >>> from posekit import UnitQuaternion
+        >>> ax = Figure().add_subplot(projection="3d")
+        >>> len(UnitQuaternion.Rz([0.0, 0.5]).plot(ax=ax, frame="B").frame_labels)
+        2
+        """
+        from .plot import trplot
+
+        return trplot(self.R, **kwargs)
+
+
+def check_unit(q: FloatArray, atol: float | None, name: str = "q") -> None:
+    """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``."""
+    tol = default_atol(q, atol)
+    n = np.asarray(qnorm(q))
+    if np.any(n == 0.0):
+        raise ValueError(
+            f"{name}: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}"
+        )
+    bad = np.abs(n - 1.0) > tol
+    if np.any(bad):
+        i, where = first_bad(bad)
+        raise ValueError(
+            f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
+            f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
+        )
