@@ -242,6 +242,10 @@ def test_lists_of_poses_are_batches() -> None:
     qs = [UnitQuaternion.Rand(rng=k) for k in range(4)]
     assert np.all(UnitQuaternion(qs) == UnitQuaternion.concatenate(qs))
     assert Quaternion(qs).shape == (4,)
+    T = SE3([SO3.Rx(0.1), SO3.Ry(0.2)], [[1, 2, 3], [4, 5, 6]])
+    np.testing.assert_array_equal(
+        T.A, pk.rt2tr(np.stack([pk.rotx(0.1), pk.roty(0.2)]), [[1, 2, 3], [4, 5, 6]])
+    )
     with pytest.raises(TypeError, match="SE3: expected a list of SE3 objects or arrays, got SO3"):
         SE3([SE3(), SO3()])
     with pytest.raises(TypeError, match=r"SO3: expected a list of SO3 .* got SE3 at index 1"):

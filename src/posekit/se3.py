@@ -4,9 +4,10 @@ Glossary
 --------
 SE3
     An immutable batch of transforms ``T = [[R, t], [0, 1]]``, one array ``(..., 4, 4)``.
-    ``SE3()`` is the identity, ``SE3(T)`` wraps (and by default validates) matrices,
-    ``SE3(R, t)`` composes a rotation (SO3, UnitQuaternion or ``(..., 3, 3)`` array) with
-    a translation, and the classmethods build transforms from parameters.
+    ``SE3()`` is the identity, ``SE3(T)`` copies (and by default validates) matrices,
+    ``SE3([T1, T2])`` makes a batch of a list of SE3 objects, ``SE3(R, t)`` composes a
+    rotation (SO3, UnitQuaternion or ``(..., 3, 3)`` array) with a translation and
+    ``SE3(R)`` is the pure rotation; the classmethods build transforms from parameters.
 composition
     ``T1 * T2`` (or ``T1 @ T2``) is the matrix product, ``[[R1 R2, t1 + R1 t2], [0, 1]]``;
     batch shapes broadcast. ``T * points`` maps points given as rows ``(..., 3)``:
@@ -62,7 +63,7 @@ def _rotation_in(R: object, check: bool, atol: float | None) -> FloatArray:
         return R.A
     if isinstance(R, UnitQuaternion):
         return q2r(R.A)
-    return matrix_data(R, "R", (3, 3), check, atol)
+    return matrix_data(stacked(R, SO3), "R", (3, 3), check, atol)
 
 
 def _rotation_shaped(x: object) -> bool:

@@ -4,8 +4,9 @@ Glossary
 --------
 SO3
     An immutable batch of rotation matrices, one array ``(..., 3, 3)``. ``SO3()`` is the
-    identity, ``SO3(R)`` wraps (and by default validates) matrices, ``SO3(q)`` converts a
-    :class:`~posekit.UnitQuaternion`, and the classmethods build rotations from angles.
+    identity, ``SO3(R)`` copies (and by default validates) matrices, ``SO3([R1, R2])`` makes
+    a batch of a list of SO3 objects, ``SO3(q)`` converts a :class:`~posekit.UnitQuaternion`
+    and ``SO3(r)`` a scipy Rotation, and the classmethods build rotations from angles.
 composition
     ``R1 * R2`` (or ``R1 @ R2``) is the matrix product; batch shapes broadcast.
     ``R * points`` rotates points given as rows ``(..., 3)``.
