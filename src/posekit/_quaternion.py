@@ -251,6 +251,17 @@ class Quaternion(Batched):
         Between a Quaternion and a UnitQuaternion the entries are compared (``q`` and
         ``-q`` differ); between two unit quaternions ``q`` and ``-q`` are one rotation.
 
+        Parameters
+        ----------
+        other : Quaternion or UnitQuaternion
+            Batch shapes broadcast.
+        atol : float, optional
+            As for :meth:`posekit._pose.Batched.isclose`.
+
+        Returns
+        -------
+        bool or ndarray of bool, shape (...)
+
         Examples
         --------
         >>> from posekit import Quaternion, UnitQuaternion
