@@ -10,322 +10,92 @@ UnitQuaternion
     matrices. ``q1 * q2`` is the Hamilton product, ``q2r(q1 q2) = q2r(q1) q2r(q2)``, and
     ``q * v`` rotates vectors ``(..., 3)``. ``q`` and ``-q`` are the same rotation: ``==``
     and ``isclose`` say so, and ``canonical()`` picks ``s >= 0``.
-mixing
-    ``UnitQuaternion * Quaternion`` and ``Quaternion * UnitQuaternion`` give a Quaternion.
+a Quaternion
+    ``UnitQuaternion`` subclasses :class:`~posekit.Quaternion` (in :mod:`posekit._quaternion`):
+    ``q1 * q2``, ``-q``, ``conj``, ``inv`` stay unit quaternions; ``+``, ``-``, scaling
+    and products with a plain Quaternion give a Quaternion.
 scalar-last layout
     Only through ``to_xyzw()`` / ``from_xyzw()`` and the scipy converters.
 """
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, overload
+from typing import Any, overload
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe, finite_scalar
+from ._checks import FloatArray, as_shaped, describe, unit_factor
 from ._pose import (
     Batched,
-    check_rotations,
-    first_bad,
-    owned_copy,
+    check_flag,
     scipy_rotation,
 )
+from ._quaternion import Quaternion, check_unit, quaternion_data, real_number
 from ._rotations import (
-    NUMBERS,
     POINTS,
     Rotations,
     interp_ends,
     operand_error,
+    overflow_error,
+    points_error,
 )
-from .core.average import angdist, qmean
+from .core.average import qmean
 from .core.interp import qslerp
-from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, qvmul, r2q, xyzw2q
+from .core.quaternions import (
+    q2r,
+    q2tr,
+    q2xyzw,
+    qconj,
+    qqmul,
+    qvmul,
+    r2q,
+    xyzw2q,
+)
 from .core.random import rand_q
-from .core.rotations import default_atol
 
 __all__ = ["Quaternion", "UnitQuaternion"]
 
 
-def _real_number(k: object) -> bool:
-    return isinstance(k, NUMBERS) and not isinstance(
-        k, (bool, complex, np.bool_, np.complexfloating)
-    )
-
-
-class _QuaternionBase(Batched):
-    """The storage, parts and text shared by both quaternion classes (no operations)."""
-
-    __slots__ = ()
-    _trail = (4,)
-    _unit = np.array([1.0, 0.0, 0.0, 0.0])
-    _brackets: ClassVar[tuple[str, str]] = ("<", ">")
-
-    @property
-    def s(self) -> Any:
-        """The scalar part, shape ``(...)`` (a scalar for one quaternion)."""
-        return self._data[..., 0][()]
-
-    @property
-    def v(self) -> FloatArray:
-        """The vector part ``(x, y, z)``, shape ``(..., 3)``."""
-        return self._data[..., 1:]
-
-    @property
-    def vec(self) -> FloatArray:
-        """The quaternions as ``[s, x, y, z]``, shape ``(..., 4)`` (read-only)."""
-        return self._data
-
-    def to_xyzw(self) -> FloatArray:
-        """The quaternions scalar last, ``[x, y, z, s]`` (scipy, ROS), :func:`~posekit.q2xyzw`.
-
-        Returns
-        -------
-        ndarray, shape (..., 4)
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> Quaternion([1, 2, 3, 4]).to_xyzw()
-        array([2., 3., 4., 1.])
-        """
-        return q2xyzw(self._data)
-
-    def _line(self, q: list[float]) -> str:
-        left, right = self._brackets
-        s, x, y, z = (f"{c + 0.0:.4g}" for c in q)
-        return f"{s} {left} {x}, {y}, {z} {right}"
-
-    def _str_single(self) -> str:
-        return self._line(self._data.tolist())
-
-    def _str_lines(self, flat: FloatArray) -> list[str]:
-        return [self._line(q) for q in flat.tolist()]
-
-    def _combine(self, other: _QuaternionBase, op: str, f: Any) -> FloatArray:
-        try:
-            out: FloatArray = f(self._data, other._data)
-        except ValueError:
-            raise ValueError(
-                f"{describe(self)} {op} {describe(other)}: batch shapes "
-                f"{_shape_str(self.shape)} and {_shape_str(other.shape)} do not broadcast"
-            ) from None
-        return out
-
-
-class Quaternion(_QuaternionBase):
-    """Quaternions ``[s, x, y, z]``: an immutable batch, shape ``(..., 4)``.
-
-    Parameters
-    ----------
-    q : array_like, shape (..., 4), or Quaternion or UnitQuaternion, optional
-        Scalar first; none gives the identity ``[1, 0, 0, 0]``.
-
-    Raises
-    ------
-    ValueError
-        For a wrong shape or non-finite entries.
-
-    Examples
-    --------
-    >>> from posekit import Quaternion
-    >>> i, j = Quaternion([0, 1, 0, 0]), Quaternion([0, 0, 1, 0])
-    >>> print(i * j, i * i, 2 * i + j, sep="\\n")
-    0 < 0, 0, 1 >
-    -1 < 0, 0, 0 >
-    0 < 2, 1, 0 >
-    """
-
-    __slots__ = ()
-
-    def __init__(self, q: object = None, /) -> None:
-        if q is None:
-            data = self._unit.copy()
-        elif isinstance(q, _QuaternionBase):
-            data = q.A
-        elif isinstance(q, Batched):
-            raise TypeError(f"q: expected an array of shape (..., 4), got a {describe(q)}")
-        else:
-            data = owned_copy(as_shaped(q, "q", (4,)), q)
-        data.setflags(write=False)
-        self._data = data
-
-    @classmethod
-    def from_xyzw(cls, q: object) -> Quaternion:
-        """From scalar-last quaternions ``[x, y, z, s]``, :func:`~posekit.xyzw2q`.
-
-        Parameters
-        ----------
-        q : array_like, shape (..., 4)
-
-        Returns
-        -------
-        Quaternion
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> Quaternion.from_xyzw([2, 3, 4, 1]).vec
-        array([1., 2., 3., 4.])
-        """
-        return cls._wrap(xyzw2q(q))
-
-    def __add__(self, other: object) -> Quaternion:
-        if type(other) is not Quaternion:
-            return NotImplemented
-        return Quaternion._wrap(self._combine(other, "+", np.add))
-
-    def __sub__(self, other: object) -> Quaternion:
-        if type(other) is not Quaternion:
-            return NotImplemented
-        return Quaternion._wrap(self._combine(other, "-", np.subtract))
-
-    def __neg__(self) -> Quaternion:
-        return Quaternion._wrap(-self._data)
-
-    def __mul__(self, other: object) -> Quaternion:
-        """Hamilton product with a (unit) quaternion, or scaling by a real number."""
-        if isinstance(other, _QuaternionBase):
-            return Quaternion._wrap(self._combine(other, "*", qqmul))
-        if _real_number(other):
-            return Quaternion._wrap(self._data * finite_scalar(other, "scale"))  # type: ignore[arg-type]
-        raise TypeError(
-            f"Quaternion * {describe(other)}: expected a Quaternion, a UnitQuaternion or a "
-            "real number"
-        )
-
-    def __rmul__(self, other: object) -> Quaternion:
-        if _real_number(other):
-            return self.__mul__(other)
-        raise TypeError(f"{describe(other)} * Quaternion: expected a real number")
-
-    def conj(self) -> Quaternion:
-        """The conjugates ``q* = (s, -v)``, :func:`~posekit.qconj`.
-
-        Returns
-        -------
-        Quaternion, same batch shape
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> Quaternion([1, 2, 3, 4]).conj().vec
-        array([ 1., -2., -3., -4.])
-        """
-        return Quaternion._wrap(qconj(self._data))
-
-    def inv(self) -> Quaternion:
-        """The inverses ``q⁻¹ = q* / |q|²``, :func:`~posekit.qinv`.
-
-        Returns
-        -------
-        Quaternion, same batch shape
-
-        Raises
-        ------
-        ValueError
-            For a zero quaternion.
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> q = Quaternion([1, 2, 3, 4])
-        >>> (q * q.inv()).isclose(Quaternion())
-        True
-        """
-        return Quaternion._wrap(qinv(self._data))
-
-    def norm(self) -> Any:
-        """The norms ``|q|``, :func:`~posekit.qnorm`.
-
-        Returns
-        -------
-        float or ndarray, shape (...)
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> float(Quaternion([1, 1, 1, 1]).norm())
-        2.0
-        """
-        return qnorm(self._data)
-
-    def unit(self) -> UnitQuaternion:
-        """The unit quaternions ``q / |q|``, :func:`~posekit.qunit`.
-
-        Returns
-        -------
-        UnitQuaternion, same batch shape
-
-        Raises
-        ------
-        ValueError
-            For a zero quaternion.
-
-        Examples
-        --------
-        >>> from posekit import Quaternion
-        >>> Quaternion([0, 0, 0, 2]).unit()
-        UnitQuaternion(array([0.0, 0.0, 0.0, 1.0]))
-        """
-        return UnitQuaternion._wrap(qunit(self._data))
-
-
-def _unit_data(x: object, check: bool, atol: float | None) -> FloatArray:
-    """Unit quaternions from quaternions ``(..., 4)`` or rotation matrices ``(..., 3, 3)``."""
+def _unit_data(x: object, v: object, check: bool, atol: float | None) -> FloatArray:
+    """Unit quaternions from quaternions ``(..., 4)``, ``(s, v)``, rotations or objects."""
     if not check and type(x) is np.ndarray and x.dtype == np.float64 and x.shape[-1:] == (4,):
         return x.copy()
     if isinstance(x, UnitQuaternion):
         return x.A
-    if isinstance(x, Batched):
+    if isinstance(x, Rotations):
         raise TypeError(
             f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}; "
-            "convert with R.UnitQuaternion(), T.UnitQuaternion() or q.unit()"
+            "convert with R.UnitQuaternion() or T.UnitQuaternion()"
         )
-    a = as_real(x, "q", finite=check)
-    if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        if check:
-            check_rotations(a, "R", atol)
-        return r2q(a)
-    if a.ndim < 1 or a.shape[-1] != 4:
-        raise ValueError(
-            "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(a.shape)}"
-        )
-    if check:
-        _check_unit(a, atol)
-    return owned_copy(a, x)
+    data, unit = quaternion_data(x, v, check, atol)
+    if check and not unit:
+        check_unit(data, atol)
+    return data
 
 
-def _check_unit(q: FloatArray, atol: float | None) -> None:
-    """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``."""
-    tol = default_atol(q, atol)
-    n = np.asarray(qnorm(q))
-    if np.any(n == 0.0):
-        raise ValueError(f"q: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}")
-    bad = np.abs(n - 1.0) > tol
-    if np.any(bad):
-        i, where = first_bad(bad)
-        raise ValueError(
-            f"q: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
-            f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
-        )
-
-
-class UnitQuaternion(_QuaternionBase, Rotations):
+class UnitQuaternion(Quaternion, Rotations):
     """Rotations as unit quaternions ``[s, x, y, z]``: an immutable batch, shape ``(..., 4)``.
+
+    A :class:`Quaternion` whose operations keep the unit norm: ``q1 * q2``, ``-q``,
+    ``q.conj()``, ``q.inv()`` are UnitQuaternions; ``+``, ``-`` and scaling leave the
+    sphere and give a plain Quaternion, as does a product with one.
 
     Parameters
     ----------
-    q : array_like, shape (..., 4) or (..., 3, 3), or UnitQuaternion, optional
+    q : array_like, shape (..., 4) or (..., 3, 3); or UnitQuaternion, Quaternion; optional
         Unit quaternions, scalar first, or rotation matrices to convert (:func:`~posekit.r2q`,
-        ``s >= 0``); none gives the identity. SO3 and SE3 objects convert with
-        ``R.UnitQuaternion()``, a Quaternion with ``q.unit()``.
+        ``s >= 0``), or a scipy Rotation, or with ``v`` the scalar parts; a list of
+        UnitQuaternions is a batch; none gives the identity. SO3 and SE3 objects convert
+        with ``R.UnitQuaternion()``.
+    v : array_like, shape (..., 3), optional
+        The vector parts, ``UnitQuaternion(s, v)`` as in the toolbox (validated, not
+        normalised).
     check : bool
         Validate: ``| |q| - 1 | <= atol`` for quaternions (nothing is normalised silently;
         ``Quaternion(q).unit()`` does it on request), :func:`~posekit.isrot` for matrices.
         False skips this (and the finiteness check).
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default as :func:`~posekit.isrot`.
 
     Raises
     ------
@@ -343,16 +113,26 @@ class UnitQuaternion(_QuaternionBase, Rotations):
     array([0., 1., 0.])
     >>> q == UnitQuaternion(-q.vec), SO3(q).isclose(SO3.Rz(90, unit="deg"))
     (True, True)
+    >>> type(q + q).__name__, type(q * q).__name__, round(float((2 * q).norm()), 12)
+    ('Quaternion', 'UnitQuaternion', 2.0)
     """
 
     __slots__ = ()
     _double_cover = True
     _brackets = ("<<", ">>")
+    _orient = "quat"
 
     def __init__(
-        self, q: object = None, /, *, check: bool = True, atol: float | None = None
+        self,
+        q: object = None,
+        v: object = None,
+        /,
+        *,
+        check: bool = True,
+        atol: float | None = None,
     ) -> None:
-        data = self._unit.copy() if q is None else _unit_data(q, check, atol)
+        check = check_flag(check)
+        data = self._unit.copy() if q is None and v is None else _unit_data(q, v, check, atol)
         data.setflags(write=False)
         self._data = data
 
@@ -415,6 +195,40 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         """The rotation matrices, :func:`~posekit.q2r`, shape ``(..., 3, 3)``."""
         return q2r(self._data)
 
+    def SO3(self) -> Any:
+        """The rotations as an :class:`~posekit.SO3`, :func:`~posekit.q2r`.
+
+        Returns
+        -------
+        SO3, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import SO3, UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).SO3().isclose(SO3.Rx(0.3))
+        True
+        """
+        from .so3 import SO3
+
+        return SO3._wrap(q2r(self._data))
+
+    def SE3(self) -> Any:
+        """The rotations as pure-rotation :class:`~posekit.SE3` transforms, :func:`~posekit.q2tr`.
+
+        Returns
+        -------
+        SE3, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import SE3, UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).SE3().isclose(SE3.Rx(0.3))
+        True
+        """
+        from .se3 import SE3
+
+        return SE3._wrap(q2tr(self._data))
+
     def inv(self) -> UnitQuaternion:
         """The inverse rotations, the conjugates ``(s, -v)`` (:func:`~posekit.qconj`).
 
@@ -431,32 +245,54 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         """
         return UnitQuaternion._wrap(qconj(self._data))
 
-    @overload
+    def conj(self) -> UnitQuaternion:
+        """The conjugates ``(s, -v)``, the inverse rotations (:func:`~posekit.qconj`).
+
+        Returns
+        -------
+        UnitQuaternion, same batch shape
+
+        Examples
+        --------
+        >>> from posekit import UnitQuaternion
+        >>> UnitQuaternion.Rx(0.3).conj() == UnitQuaternion.Rx(-0.3)
+        True
+        """
+        return UnitQuaternion._wrap(qconj(self._data))
+
+    def __neg__(self) -> UnitQuaternion:
+        return UnitQuaternion._wrap(-self._data)
+
+    @overload  # type: ignore[override]
     def __mul__(self, other: UnitQuaternion) -> UnitQuaternion: ...
 
     @overload
-    def __mul__(self, other: Quaternion) -> Quaternion: ...
+    def __mul__(self, other: Quaternion | float) -> Quaternion: ...
 
     @overload
     def __mul__(self, other: FloatArray | list[Any] | tuple[Any, ...]) -> FloatArray: ...
 
     def __mul__(self, other: Any) -> Any:
-        """Hamilton product, or rotate vectors ``(..., 3)`` (:func:`~posekit.qvmul`)."""
+        """Hamilton product, scaling (a Quaternion), or rotate points ``(..., 3)``."""
         t = type(other)
         if t is UnitQuaternion or t is Quaternion:
             return t._wrap(self._combine(other, "*", qqmul))
         if isinstance(other, POINTS):
-            return qvmul(self._data, other)
-        raise operand_error(self, "*", other)
+            try:
+                return qvmul(self._data, other)
+            except ValueError as exc:
+                raise points_error(exc, other) from None
+            except OverflowError:
+                raise overflow_error("points") from None
+        if isinstance(other, Batched) or not real_number(other):
+            raise operand_error(self, "*", other)
+        return self._scaled(other)
 
     def __matmul__(self, other: UnitQuaternion) -> UnitQuaternion:
         """Compose, the same as ``*`` between two unit quaternions."""
         if type(other) is UnitQuaternion:
             return UnitQuaternion._wrap(self._combine(other, "@", qqmul))
         raise operand_error(self, "@", other)
-
-    def __rmul__(self, other: object) -> Any:
-        raise operand_error(other, "*", self)
 
     def __rmatmul__(self, other: object) -> Any:
         raise operand_error(other, "@", self)
@@ -500,7 +336,10 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         return qqmul(qconj(a), b)[..., 0]
 
     def angle(self, other: UnitQuaternion, unit: str = "rad") -> Any:
-        """The angle of the rotation between them, in ``[0, π]`` (:func:`~posekit.angdist`).
+        """The angle of the rotation between them, ``2 atan2(|v|, |s|)`` of ``q1* q2``.
+
+        In ``[0, π]``, computed from the quaternions (no matrices): exact to rounding near 0
+        and near π, blind to the sign of either quaternion.
 
         Parameters
         ----------
@@ -518,22 +357,32 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         >>> round(float(UnitQuaternion.Rx(0.1).angle(UnitQuaternion.Rx(0.4))), 15)
         0.3
         """
+        f = unit_factor(unit)
         a, b = self._pair(other, "angle")
-        return angdist(q2r(a), q2r(b), unit)
+        r = qqmul(qconj(a), b)
+        n = np.hypot(np.hypot(r[..., 1], r[..., 2]), r[..., 3])
+        theta = 2.0 * np.arctan2(n, np.abs(r[..., 0]))
+        return theta / f if f != 1.0 else theta
 
-    def interp(self, other: object, s: object = None) -> UnitQuaternion:
+    def interp(
+        self, other: object = None, s: object = None, *, n: int | None = None
+    ) -> UnitQuaternion:
         """Spherical linear interpolation, the shorter way round (:func:`~posekit.qslerp`).
 
         ``q(s) = (sin((1 - s) Ω) q0 + sin(s Ω) q1) / sin Ω``; ``interp(s)`` with one
         argument goes from the identity to ``self``. ``s`` broadcasts against the batch
         shape, as for :meth:`SO3.interp <posekit.SO3.interp>`. The ends are ``self`` and
-        ``other`` (or ``-other``) to within the 1 ulp of qslerp's normalisation.
+        ``other`` (or ``-other``) to within the 1 ulp of qslerp's normalisation. The
+        toolbox's number of steps is ``n=`` (``s = linspace(0, 1, n)``); an integer
+        ``s > 1`` is an error; a float ``s`` outside [0, 1] extrapolates.
 
         Parameters
         ----------
         other : UnitQuaternion
             The end; batch shapes broadcast.
         s : float or array_like, shape (...)
+        n : int, optional
+            Instead of ``s``: the number of rotations, ends included.
 
         Returns
         -------
@@ -542,9 +391,11 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         Raises
         ------
         TypeError
-            For ``other`` of another class, or a quaternion alone without ``s``.
+            For ``other`` of another class, a quaternion alone without ``s`` or ``n``, or
+            both.
         ValueError
-            For batch shapes that do not broadcast, or non-finite ``s``.
+            For batch shapes that do not broadcast, non-finite ``s``, an integer ``s > 1``
+            or an ``n`` that is not positive.
 
         Examples
         --------
@@ -552,7 +403,7 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         >>> UnitQuaternion().interp(UnitQuaternion.Rz(1.0), 0.25).isclose(UnitQuaternion.Rz(0.25))
         True
         """
-        a, b, t = interp_ends(self, other, s)
+        a, b, t = interp_ends(self, other, s, n)
         return UnitQuaternion._wrap(qslerp(a, b, t))
 
     def mean(self, weights: object = None, axis: int | None = None) -> UnitQuaternion:
@@ -632,27 +483,3 @@ class UnitQuaternion(_QuaternionBase, Rotations):
                 f"rotation: expected a scipy.spatial.transform.Rotation, got {describe(rotation)}"
             )
         return cls._wrap(xyzw2q(np.asarray(rotation.as_quat(), dtype=np.float64)))
-
-    def plot(self, **kwargs: Any) -> Any:
-        """Draw the rotated frames with :func:`posekit.plot.trplot` (needs matplotlib).
-
-        Parameters
-        ----------
-        **kwargs
-            Passed to :func:`~posekit.plot.trplot`.
-
-        Returns
-        -------
-        posekit.plot.FrameArtists
-
-        Examples
-        --------
-        >>> from matplotlib.figure import Figure
-        >>> from posekit import UnitQuaternion
-        >>> ax = Figure().add_subplot(projection="3d")
-        >>> len(UnitQuaternion.Rz([0.0, 0.5]).plot(ax=ax, frame="B").frame_labels)
-        2
-        """
-        from .plot import trplot
-
-        return trplot(q2r(self._data), **kwargs)
