@@ -157,7 +157,8 @@ def test_qqmul_wrong_shapes_name_the_argument() -> None:
 
 def test_vector_wrong_trailing_shape() -> None:
     check(lambda: pk.qvmul(Q1, [1, 0, 0, 0]), ValueError, shape_msg("v", "(..., 3)", "(4,)"))
-    check(lambda: pk.qvmul(Q1, np.ones((3, 2))), ValueError, shape_msg("v", "(..., 3)", "(3, 2)"))
+    cols = shape_msg("v", "(..., 3)", "(3, 2); points are rows: pass v.T")
+    check(lambda: pk.qvmul(Q1, np.ones((3, 2))), ValueError, cols)
     check(lambda: pk.angvec2r(0.1, [0, 0, 1, 0]), ValueError, shape_msg("v", "(..., 3)", "(4,)"))
     check(lambda: pk.angvec2tr(0.1, [0, 1]), ValueError, shape_msg("v", "(..., 3)", "(2,)"))
     check(lambda: pk.oa2r([0, 1], [0, 0, 1]), ValueError, shape_msg("o", "(..., 3)", "(2,)"))

@@ -196,3 +196,19 @@ def raise_where(bad: Any, message: str) -> None:
             "" if b.ndim == 0 else f" (at batch index {tuple(int(i) for i in np.argwhere(b)[0])})"
         )
         raise ValueError(message + where)
+
+
+def fast_floats(values: Any) -> list[float] | None:
+    """The Python floats of a sequence of :data:`FAST_SCALARS`, or None.
+
+    The gate of the single-pose fast paths for Python input: None for an element of any
+    other type and for an integer too large for a float (``10**400``), so that the caller
+    takes its validated path, whose message names the argument, instead of letting
+    ``float()`` raise a bare ``OverflowError``.
+    """
+    if not all(type(x) in FAST_SCALARS for x in values):
+        return None
+    try:
+        return [float(x) for x in values]
+    except OverflowError:
+        return None

@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from .._checks import FAST_SCALARS, FloatArray, raise_where
+from .._checks import FloatArray, as_real, fast_floats, raise_where
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -157,9 +157,10 @@ def single_vector(v: object, n: int) -> list[float] | None:
             return None
         e: list[float] = v.tolist()  # type: ignore[attr-defined]
     elif (t is list or t is tuple) and len(v) == n:  # type: ignore[arg-type]
-        if not all(type(x) in FAST_SCALARS for x in v):  # type: ignore[attr-defined]
+        f = fast_floats(v)
+        if f is None:
             return None
-        e = [float(x) for x in v]  # type: ignore[attr-defined]
+        e = f
     else:
         return None
     if not math.isfinite(sum(e)):
@@ -212,6 +213,18 @@ def unit_rows(v: FloatArray, name: str, noun: str = "vector") -> list[Any]:
     raise_where(n2 == 0.0, f"{name}: expected a non-zero {noun}, got a zero vector")
     n = np.sqrt(n2)
     return [x / n for x in c]
+
+
+def as_points(x: object, name: str) -> FloatArray:
+    """``x`` as points given as rows, shape ``(..., 3)``; points given as columns,
+    ``(3, N)`` with N != 3, get an error that says so."""
+    a = as_real(x, name)
+    if a.ndim >= 1 and a.shape[-1] == 3:
+        return a
+    hint = ""
+    if a.ndim >= 2 and a.shape[-2] == 3:
+        hint = f"; points are rows: pass {name}.T"
+    raise ValueError(f"{name}: expected shape (..., 3), got shape {tuple(a.shape)}{hint}")
 
 
 def row_norms(v: FloatArray) -> Any:

@@ -22,7 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
+from .._checks import (
+    FloatArray,
+    as_real,
+    as_shaped,
+    fast_floats,
+    raise_where,
+    unit_factor,
+)
 from ._ops import blockwise, scaled, single_entries, single_vector, stack_last
 from .euler import matrix_out
 from .quaternions import _shepperd_single, shepperd
@@ -53,12 +60,10 @@ def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
 
 def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     f = 1.0 if unit == "rad" else unit_factor(unit)
-    e = single_vector(v, 3) if type(theta) in FAST_SCALARS else None
-    if e is not None:
-        try:
-            t = float(theta) * f  # type: ignore[arg-type]
-        except OverflowError:
-            t = math.inf
+    tf = fast_floats((theta,))
+    e = single_vector(v, 3) if tf is not None else None
+    if e is not None and tf is not None:
+        t = tf[0] * f
         if math.isfinite(t):
             e, n2, _ = scaled(e, None)
             if n2 == 0.0:

@@ -25,7 +25,15 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import assemble, blockwise, scaled, single_entries, single_vector, stack_last
+from ._ops import (
+    as_points,
+    assemble,
+    blockwise,
+    scaled,
+    single_entries,
+    single_vector,
+    stack_last,
+)
 from .euler import rotation_in
 from .rotations import hom_entries
 
@@ -44,6 +52,9 @@ __all__ = [
 ]
 
 _ZERO_Q = "q: expected a non-zero quaternion, got one of norm 0"
+_HUGE_INV = (
+    "q: expected a quaternion whose inverse fits a float (norm above 5.6e-309), got a smaller one"
+)
 #: |q|² within this of 1 is unit to rounding (the norm is within an ulp of 1).
 _UNIT_TOL = 4.0 * 2.220446049250313e-16
 
@@ -335,6 +346,12 @@ def qnorm(q: object) -> Any:
     -------
     float or ndarray, shape (...)
 
+    Notes
+    -----
+    The components are rescaled first, so no norm underflows or overflows on the way:
+    subnormal components give their exact norm, and only a norm that itself exceeds the
+    float range (components near 1e308) is ``inf``.
+
     Examples
     --------
     >>> import posekit as pk
@@ -345,7 +362,8 @@ def qnorm(q: object) -> Any:
     _, n2, m = scaled(c, batch)
     if batch is None:
         return np.float64(m * math.sqrt(n2))
-    return m * np.sqrt(n2)
+    with np.errstate(over="ignore"):
+        return m * np.sqrt(n2)
 
 
 @blockwise((1,))
@@ -404,7 +422,9 @@ def qinv(q: object) -> FloatArray:
     Raises
     ------
     ValueError
-        For a zero quaternion.
+        For a zero quaternion, or one so small (norm below 5.6e-309, subnormal) that its
+        inverse exceeds the float range. q is rescaled first, so zero components stay zero
+        and every representable inverse is exact to rounding.
 
     Examples
     --------
@@ -415,8 +435,15 @@ def qinv(q: object) -> FloatArray:
     c, batch, dtype = quat_in(q)
     (w, x, y, z), n2, m = scaled(c, batch)
     _nonzero(n2, batch, "q")
-    s = 1.0 / n2 / m
-    return stack_last((w * s, -x * s, -y * s, -z * s), batch, dtype)
+    if type(m) is float and m == 1.0:  # |q|² in range: the inverse cannot overflow
+        s = 1.0 / n2
+        return stack_last((w * s, -x * s, -y * s, -z * s), batch, dtype)
+    # (c' / |c'|²) / m: scaled first, so zero components stay zero and a representable
+    # inverse is exact to rounding even for subnormal q
+    with np.errstate(over="ignore"):
+        out = [e / n2 / m for e in (w, -x, -y, -z)]
+    raise_where(np.isinf(np.stack(out, axis=-1)).any(axis=-1), _HUGE_INV)
+    return stack_last(out, batch, dtype)
 
 
 def _rotate(q: Any, v: Any, s: Any) -> tuple[Any, ...]:
@@ -449,7 +476,7 @@ def qvmul(q: object, v: object) -> FloatArray:
     Raises
     ------
     ValueError
-        For a zero quaternion.
+        For a zero quaternion, or v given as columns, shape ``(3, N)`` (pass ``v.T``).
 
     Examples
     --------
@@ -463,7 +490,7 @@ def qvmul(q: object, v: object) -> FloatArray:
     bv: tuple[int, ...] | None = None
     dv: Any = np.float64
     if ve is None:
-        a = as_shaped(v, "v", (3,))
+        a = as_points(v, "v")
         ve, bv, dv = [a[..., k] for k in range(3)], a.shape[:-1], a.dtype
     batch = None
     if bq is not None or bv is not None:

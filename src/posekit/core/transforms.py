@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import assemble, blockwise, single_vector
+from ._ops import as_points, assemble, blockwise, single_vector
 from .rotations import default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -302,6 +302,11 @@ def homtrans(T: object, points: object) -> FloatArray:
     -------
     ndarray, shape (..., 3)
 
+    Raises
+    ------
+    ValueError
+        For points given as columns, shape ``(3, N)``: pass ``points.T``.
+
     Examples
     --------
     >>> import posekit as pk
@@ -328,7 +333,7 @@ def homtrans(T: object, points: object) -> FloatArray:
         r, t = a, None
     else:
         raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
-    p = as_shaped(points, "points", (3,))
+    p = as_points(points, "points")
     if r.ndim == 2:
         out = p @ r.T
     else:
