@@ -41,6 +41,7 @@ from ._ops import (
     assemble,
     blockwise,
     row_norms,
+    scaled,
     single_vector,
     stack_last,
     unit_rows,
@@ -56,6 +57,12 @@ __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2s
 #: truncation error there is below 1e-20; above it the closed forms lose at most
 #: ``eps / θ²`` relative, which the powers of θ they multiply bring back to rounding.
 _SMALL = 0.1
+
+_SINGULAR = (
+    "x: the inverse Jacobian is not finite: |ω| is a non-zero multiple of 2π, or so large "
+    "that its entries overflow"
+)
+_HUGE = "x: expected a rotation vector whose norm fits a float (below 1.8e308), got a larger one"
 
 
 def _taylor(term: Any) -> tuple[float, ...]:
@@ -86,25 +93,60 @@ def _cross(a: Any, b: Any) -> tuple[Any, Any, Any]:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _abc(theta: Any, xp: Ops) -> tuple[Any, Any, Any]:
-    """``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``."""
-    t2 = theta * theta
+def _parts(theta: Any, r: Any, xp: Ops) -> tuple[Any, ...]:
+    """``(small, θs, rs, θ², sin θs, sin(θs/2))``: θ and r replaced by 1 where θ is small
+    (the double where: the closed forms never see 0), θ² by 0 where θ is not small (no
+    overflow for huge θ)."""
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
-    s, h = xp.sin(ts), xp.sin(0.5 * ts)
-    a = xp.where(small, _series(t2, _A), s / ts)
-    b = xp.where(small, _series(t2, _B), 2.0 * h * h / (ts * ts))
-    c = xp.where(small, _series(t2, _C), (ts - s) / (ts * ts * ts))
-    return a, b, c
+    tm = xp.where(small, theta, 0.0)
+    return small, ts, xp.where(small, 1.0, r), tm * tm, xp.sin(ts), xp.sin(0.5 * ts)
 
 
-def _d(theta: Any, xp: Ops) -> Any:
-    """``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in ``V⁻¹``."""
+def _abc(theta: Any, r: Any, m: Any, xp: Ops) -> tuple[Any, Any, Any, Any]:
+    """``(A m, B m², B m, C m²)`` for ``ω = m u``, ``|u| = r``, ``θ = m r``.
+
+    ``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``. Scaled by powers of m
+    they act on u rather than ω: ``A [ω]x = (A m) [u]x`` and so on. Written through
+    ``X m^k = X θ^k / r^k`` they neither overflow nor underflow for any finite θ.
+    """
+    small, ts, rs, t2, s, h = _parts(theta, r, xp)
+    hh = 2.0 * h * h
+    sb, sc = _series(t2, _B), _series(t2, _C)
+    mm = m * xp.where(small, m, 1.0)  # m² where it is used; no overflow elsewhere
+    return (
+        xp.where(small, _series(t2, _A) * m, s / rs),
+        xp.where(small, sb * mm, hh / (rs * rs)),
+        xp.where(small, sb * m, hh / ts / rs),
+        xp.where(small, sc * mm, (ts - s) / ts / (rs * rs)),
+    )
+
+
+def _d(theta: Any, xp: Ops, r: Any = None, m: Any = 1.0) -> Any:
+    """``D m²`` with ``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in
+    ``V⁻¹`` (``r = θ / m`` as in :func:`_abc`; ``r`` None for ``m = 1``)."""
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
+    rs = ts if r is None else xp.where(small, 1.0, r)
     half = 0.5 * ts
-    direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (ts * ts)
-    return xp.where(small, _series(theta * theta, _D), direct)
+    direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (rs * rs)
+    tm = xp.where(small, theta, 0.0)
+    return xp.where(small, _series(tm * tm, _D) * m * xp.where(small, m, 1.0), direct)
+
+
+def _rotvec(w: Any, batch: tuple[int, ...] | None, xp: Ops) -> tuple[Any, Any, Any, Any]:
+    """``(u, r, m, θ)``: the rotation vector ``ω = m u`` rescaled (:func:`scaled`), with
+    ``r = |u|`` and ``θ = |ω| = m r``, computed without overflow or underflow.
+
+    Raises ``ValueError`` naming ``x`` where ``|ω|`` itself exceeds the float range.
+    """
+    u, n2, m = scaled(w, batch)
+    r = xp.sqrt(n2)
+    theta = m * r
+    bad = theta == math.inf
+    if bad if batch is None else np.any(bad):
+        raise_where(bad, _HUGE)
+    return u, r, m, theta
 
 
 def _vmul(w: Any, u: Any, b: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -186,13 +228,12 @@ def trexp(x: object) -> FloatArray:
     array([1., 2., 3.])
     """
     c, batch, dtype, xp = _tangent(x)
-    w = c[-3:]
-    theta = xp.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
-    a, b, cc = _abc(theta, xp)
-    r = rodrigues(a, b, *w)
+    u, n, m, theta = _rotvec(c[-3:], batch, xp)
+    a, b, b1, c2 = _abc(theta, n, m, xp)
+    r = rodrigues(a, b, *u)
     if len(c) == 3:
         return matrix_out(r, batch, dtype, False)
-    t = _vmul(w, c[:3], b, cc)
+    t = _vmul(u, c[:3], b1, c2)
     return assemble(hom_entries(r, t), batch, 4, dtype)
 
 
@@ -280,31 +321,41 @@ def tr2adjoint(T: object) -> FloatArray:
 
 
 def _so3_jac(w: FloatArray, left: bool, inv: bool) -> FloatArray:
-    theta = np.sqrt(np.einsum("...i,...i->...", w, w))
+    u, r, m, theta = _rotvec([w[..., k] for k in range(3)], w.shape[:-1], ArrayOps)
     if inv:
-        a, b = (-0.5 if left else 0.5), _d(theta, ArrayOps)
+        a, b = (-0.5 if left else 0.5) * m, _d(theta, ArrayOps, r, m)
     else:
-        _, b1, c1 = _abc(theta, ArrayOps)
-        a, b = (b1 if left else -b1), c1
-    return assemble(rodrigues(a, b, w[..., 0], w[..., 1], w[..., 2]), w.shape[:-1], 3, w.dtype)
+        _, _, b1, b = _abc(theta, r, m, ArrayOps)
+        a = b1 if left else -b1
+    return assemble(rodrigues(a, b, *u), w.shape[:-1], 3, w.dtype)
 
 
 def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
-    """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian."""
-    theta = np.sqrt(np.einsum("...i,...i->...", phi, phi))
-    t2 = theta * theta
-    small = theta < _SMALL
-    ts2 = np.where(small, 1.0, t2)
-    _, b, c = _abc(theta, ArrayOps)
-    c3 = np.where(small, _series(t2, _C3), (0.5 - b) / ts2)
-    c4 = np.where(small, _series(t2, _C4), (3.0 * c - b) / (2.0 * ts2))
-    P, Rh = skew(phi), skew(rho)
+    """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian.
+
+    ``Q = ρx/2 + C (φxρx + ρxφx + φxρxφx) + C3 (φxφxρx + ρxφxφx - 3 φxρxφx)
+    + C4 (φxρxφxφx + φxφxρxφx)`` with ``C3 = (1/2 - B)/θ²`` and ``C4 = (3C - B)/(2θ²)``,
+    evaluated for ``φ = m u`` with each coefficient times the power of m it meets.
+    """
+    u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1], ArrayOps)
+    small, ts, rs, t2, s, h = _parts(theta, r, ArrayOps)
+    hh = 2.0 * h * h
+    one_s = (ts - s) / ts  # C θ²
+    c1 = np.where(small, _series(t2, _C) * m, one_s / ts / rs)
+    ms = np.where(small, m, 1.0)  # m where its powers are used; no overflow elsewhere
+    c2 = np.where(small, _series(t2, _C) * (ms * ms), one_s / (rs * rs))
+    c3 = np.where(small, _series(t2, _C3) * (ms * ms), (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = np.where(
+        small, _series(t2, _C4) * (ms * ms * ms), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs)
+    )
+    P, Rh = skew(np.stack(u, axis=-1)), skew(rho)
     PR, RP = P @ Rh, Rh @ P
     PRP = P @ RP
     k = (..., None, None)
     return (
         0.5 * Rh
-        + c[k] * (PR + RP + PRP)
+        + c1[k] * (PR + RP)
+        + c2[k] * PRP
         + c3[k] * (P @ PR + RP @ P - 3.0 * PRP)
         + c4[k] * (PRP @ P + P @ PRP)
     )
@@ -314,15 +365,19 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     a = as_real(x, "x")
     if a.ndim < 1 or a.shape[-1] not in (3, 6):
         raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")
-    if a.shape[-1] == 3:
-        return _so3_jac(a, left, inv)
-    rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
-    J = _so3_jac(phi, True, inv)
-    Q = _q_matrix(rho, phi)
-    out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
-    out[..., :3, :3] = J
-    out[..., 3:, 3:] = J
-    out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if a.shape[-1] == 3:
+            out = _so3_jac(a, left, inv)
+        else:
+            rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
+            J = _so3_jac(phi, True, inv)
+            Q = _q_matrix(rho, phi)
+            out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
+            out[..., :3, :3] = J
+            out[..., 3:, 3:] = J
+            out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    if inv:
+        raise_where(~np.isfinite(out).all(axis=(-2, -1)), _SINGULAR)
     return out
 
 
