@@ -16,6 +16,7 @@ angle difference
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -27,9 +28,14 @@ from .quaternions import q2r, qunit, r2q
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
 
-def _weights(weights: object, batch: tuple[int, ...], axes: tuple[int, ...]) -> FloatArray:
+def _weights(
+    weights: object, batch: tuple[int, ...], axes: tuple[int, ...], dtype: Any
+) -> FloatArray:
+    """The weights broadcast to ``batch``, in ``dtype``, scaled so that the largest along
+    ``axes`` is in [0.5, 1): a positive factor on all the weights (1e308, 5e-324) changes
+    nothing (a power of two not even the rounding)."""
     if weights is None:
-        return np.ones(batch)
+        return np.ones(batch, dtype=dtype)
     w = as_real(weights, "weights")
     try:
         w = np.broadcast_to(w, batch)
@@ -38,8 +44,18 @@ def _weights(weights: object, batch: tuple[int, ...], axes: tuple[int, ...]) -> 
             f"weights: expected a shape that broadcasts to the batch shape {batch}, got {w.shape}"
         ) from None
     raise_where(w < 0.0, "weights: expected non-negative weights, got a negative one")
-    raise_where(w.sum(axis=axes) == 0.0, "weights: expected weights that are not all zero")
-    return w
+    top = w.max(axis=axes)
+    raise_where(top == 0.0, "weights: expected weights that are not all zero")
+    # scaled by a power of two, exactly: the largest weight along axes lands in [0.5, 1)
+    _, e = np.frexp(np.expand_dims(top, axes))
+    return np.ldexp(w, -e).astype(dtype, copy=False)
+
+
+def _nonempty(shape: tuple[int, ...], axes: tuple[int, ...], name: str, what: str) -> None:
+    if any(shape[k] == 0 for k in axes):
+        raise ValueError(
+            f"{name}: expected at least one {what} to average, got an empty batch of shape {shape}"
+        )
 
 
 def _axes(axis: object, ndim: int) -> tuple[int, ...]:
@@ -74,7 +90,15 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     ------
     ValueError
         If the mean is not unique (the two largest eigenvalues of M are equal, as for two
-        rotations 180 degrees apart), or for bad weights.
+        rotations 180 degrees apart), for an empty batch, or for bad weights (negative,
+        all zero, NaN or infinite, or of a shape that does not broadcast).
+    TypeError
+        For weights that are not real numbers.
+
+    Notes
+    -----
+    The weights are divided by their largest value first, so scaling all of them by a
+    positive factor (1e308, or a subnormal 5e-324) gives the same mean.
 
     Examples
     --------
@@ -85,17 +109,19 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     """
     a = as_shaped(q, "q", (4,))
     axes = _axes(axis, a.ndim - 1)
-    w = _weights(weights, a.shape[:-1], axes)
+    _nonempty(a.shape[:-1], axes, "q", "quaternion")
+    w = _weights(weights, a.shape[:-1], axes, a.dtype)
     u = qunit(a)
     M = np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes)
     vals, vecs = np.linalg.eigh(M)
+    tol = 1e-12 if a.dtype == np.float64 else 1e-5
     raise_where(
-        vals[..., 3] - vals[..., 2] <= 1e-12 * np.abs(vals[..., 3]),
+        vals[..., 3] - vals[..., 2] <= tol * np.abs(vals[..., 3]),
         "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
         "rotations 180 degrees apart)",
     )
     m = vecs[..., :, 3]
-    return m * np.where(m[..., :1] < 0.0, -1.0, 1.0)
+    return np.where(m[..., :1] < 0.0, -m, m)
 
 
 def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray:
@@ -116,6 +142,13 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     -------
     ndarray, shape (3, 3) or (4, 4), or the batch shape without ``axis`` then the matrix
 
+    Raises
+    ------
+    ValueError
+        As :func:`qmean`: a mean that is not unique, an empty batch, bad weights.
+    TypeError
+        For weights that are not real numbers.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -125,7 +158,8 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     """
     R = as_rotation_part(T, "T")
     axes = _axes(axis, R.ndim - 2)
-    w = _weights(weights, R.shape[:-2], axes)
+    _nonempty(R.shape[:-2], axes, "T", "pose")
+    w = _weights(weights, R.shape[:-2], axes, R.dtype)
     Rm = q2r(qmean(r2q(R), w, axis))
     a = np.asarray(T, dtype=R.dtype)
     if a.shape[-1] == 3:
@@ -179,6 +213,10 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     Returns
     -------
     float or ndarray
+        float32 for float32 input. Each angle is reduced modulo the period (2π as a float,
+        or 360) exactly before the difference, so huge angles (1e308) give their exact
+        wrapped difference instead of an overflow; ``a - b`` itself, when already in range,
+        is returned to rounding.
 
     Examples
     --------
@@ -186,8 +224,15 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     >>> float(pk.angdiff(350, 10, unit="deg"))
     -20.0
     """
-    half = np.pi / unit_factor(unit)
-    d = as_real(a, "a") - as_real(b, "b")
-    out = half - np.mod(half - d, 2.0 * half)
-    out = np.where(out <= -half, out + 2.0 * half, out)  # mod may round up to 2 half
-    return out if out.ndim else np.float64(out)
+    half = 180.0 if unit_factor(unit) != 1.0 else math.pi
+    ta, tb = as_real(a, "a"), as_real(b, "b")
+    # Python numbers do not promote a float32 array (NumPy's rule for scalars)
+    weak: list[Any] = [x if type(x) in (float, int) else y for x, y in ((a, ta), (b, tb))]
+    dtype = np.result_type(*weak)
+    period = 2.0 * half
+    # each angle reduced exactly (fmod is exact), so a - b never overflows
+    d = np.fmod(ta, period).astype(dtype) - np.fmod(tb, period).astype(dtype)
+    d = d - period * np.round(d / period)
+    d = np.where(d <= -half, d + period, d)
+    d = np.where(d > half, d - period, d).astype(dtype, copy=False)
+    return d if d.ndim else d[()]

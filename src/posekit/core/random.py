@@ -13,6 +13,7 @@ rng
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -28,7 +29,11 @@ def generator(rng: object) -> np.random.Generator:
     """A ``numpy.random.Generator`` from a Generator, an integer seed or None."""
     if isinstance(rng, np.random.Generator):
         return rng
-    if rng is None or (isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)):
+    if rng is None:
+        return np.random.default_rng()
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        if rng < 0:
+            raise ValueError(f"rng: expected a non-negative integer seed, got {rng}")
         return np.random.default_rng(rng)
     raise TypeError(
         f"rng: expected a numpy.random.Generator, an integer seed or None, got {type(rng).__name__}"
@@ -113,11 +118,20 @@ def rand_tr(rng: object = None, shape: object = (), trange: Any = (-1.0, 1.0)) -
     rng : numpy.random.Generator, int or None
     shape : int or tuple of int
     trange : (float, float)
-        Bounds of each translation component.
+        Bounds of each translation component: any finite pair with low <= high, however
+        far apart (``(-1e308, 1e308)`` included).
 
     Returns
     -------
     ndarray, shape (*shape, 4, 4)
+
+    Raises
+    ------
+    ValueError
+        For a ``trange`` that is not a finite (low, high) pair with low <= high, or a
+        negative integer seed ``rng``.
+    TypeError
+        For an ``rng`` that is not a Generator, an integer or None.
 
     Examples
     --------
@@ -132,5 +146,9 @@ def rand_tr(rng: object = None, shape: object = (), trange: Any = (-1.0, 1.0)) -
         raise ValueError(f"trange: expected (low, high) with low <= high, got {trange!r}")
     dims = batch_shape(shape)
     R = rand_r(g, dims)
-    t = g.uniform(lo_hi[0], lo_hi[1], (*dims, 3))
+    lo, hi = float(lo_hi[0]), float(lo_hi[1])
+    if math.isfinite(hi - lo):
+        t = g.uniform(lo, hi, (*dims, 3))
+    else:  # the width overflows (trange near ±1.8e308): draw in the halved box, exactly x2
+        t = 2.0 * g.uniform(0.5 * lo, 0.5 * hi, (*dims, 3))
     return rt2tr(R, t)
