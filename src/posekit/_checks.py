@@ -198,6 +198,16 @@ def raise_where(bad: Any, message: str) -> None:
         raise ValueError(message + where)
 
 
+def fast_float(value: object) -> float | None:
+    """``float(value)`` for one of :data:`FAST_SCALARS`, else None (see :func:`fast_floats`)."""
+    if type(value) in FAST_SCALARS:
+        try:
+            return float(value)  # type: ignore[arg-type]
+        except OverflowError:
+            return None
+    return None
+
+
 def fast_floats(values: Any) -> list[float] | None:
     """The Python floats of a sequence of :data:`FAST_SCALARS`, or None.
 
@@ -206,9 +216,8 @@ def fast_floats(values: Any) -> list[float] | None:
     takes its validated path, whose message names the argument, instead of letting
     ``float()`` raise a bare ``OverflowError``.
     """
-    if not all(type(x) in FAST_SCALARS for x in values):
-        return None
     try:
-        return [float(x) for x in values]
+        out = [float(x) for x in values if type(x) in FAST_SCALARS]
     except OverflowError:
         return None
+    return out if len(out) == len(values) else None

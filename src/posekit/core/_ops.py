@@ -36,6 +36,10 @@ def _wrap_array(a: Any) -> Any:
     return np.where(a <= -PI, a + TWO_PI, a)
 
 
+def _rint_scalar(a: float) -> float:
+    return float(round(a))  # ties to even, as np.rint
+
+
 def _polar_scalar(y: float, x: float, tol: float) -> tuple[float, float, float, float]:
     n = math.hypot(x, y)
     if n <= tol:
@@ -56,7 +60,8 @@ def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
 class ScalarOps:
     """Operations on Python floats, for the single-pose fast path.
 
-    Besides the elementary functions: ``wrap(a)`` maps an angle in (-3π, 3π] into
+    Besides the elementary functions (``fmod`` exact, ``rint`` rounding ties to even):
+    ``wrap(a)`` maps an angle in (-3π, 3π] into
     (-π, π]; ``polar(y, x, tol)`` gives ``(r, θ, cos θ, sin θ)`` of the point (x, y) with
     θ in (-π, π], and ``(r, 0, 1, 0)`` where ``r <= tol``.
     """
@@ -66,6 +71,8 @@ class ScalarOps:
     sqrt = staticmethod(math.sqrt)
     cos = staticmethod(math.cos)
     sin = staticmethod(math.sin)
+    fmod = staticmethod(math.fmod)
+    rint = staticmethod(_rint_scalar)
 
     wrap = staticmethod(_wrap_scalar)
     polar = staticmethod(_polar_scalar)
@@ -83,6 +90,8 @@ class ArrayOps:
     sqrt = staticmethod(np.sqrt)
     cos = staticmethod(np.cos)
     sin = staticmethod(np.sin)
+    fmod = staticmethod(np.fmod)
+    rint = staticmethod(np.rint)
     where = staticmethod(np.where)
     wrap = staticmethod(_wrap_array)
     polar = staticmethod(_polar_array)

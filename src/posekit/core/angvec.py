@@ -26,7 +26,7 @@ from .._checks import (
     FloatArray,
     as_real,
     as_shaped,
-    fast_floats,
+    fast_float,
     raise_where,
     unit_factor,
 )
@@ -60,10 +60,10 @@ def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
 
 def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     f = 1.0 if unit == "rad" else unit_factor(unit)
-    tf = fast_floats((theta,))
+    tf = fast_float(theta)
     e = single_vector(v, 3) if tf is not None else None
     if e is not None and tf is not None:
-        t = tf[0] * f
+        t = tf * f
         if math.isfinite(t):
             e, n2, _ = scaled(e, None)
             if n2 == 0.0:

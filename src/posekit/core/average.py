@@ -21,7 +21,16 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, as_rotation_part, as_shaped, raise_where, unit_factor
+from .._checks import (
+    FloatArray,
+    as_real,
+    as_rotation_part,
+    as_shaped,
+    fast_float,
+    raise_where,
+    unit_factor,
+)
+from ._ops import ArrayOps, Ops, ScalarOps
 from .angvec import tr2angvec
 from .quaternions import q2r, qunit, r2q
 
@@ -224,15 +233,28 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     >>> float(pk.angdiff(350, 10, unit="deg"))
     -20.0
     """
-    half = 180.0 if unit_factor(unit) != 1.0 else math.pi
+    half = math.pi
+    if unit != "rad":
+        unit_factor(unit)  # raises for anything but "deg"
+        half = 180.0
+    fa, fb = fast_float(a), fast_float(b)
+    if fa is not None and fb is not None and math.isfinite(fa) and math.isfinite(fb):
+        return np.float64(_wrapped_difference(fa, fb, half, ScalarOps))
     ta, tb = as_real(a, "a"), as_real(b, "b")
     # Python numbers do not promote a float32 array (NumPy's rule for scalars)
     weak: list[Any] = [x if type(x) in (float, int) else y for x, y in ((a, ta), (b, tb))]
     dtype = np.result_type(*weak)
-    period = 2.0 * half
-    # each angle reduced exactly (fmod is exact), so a - b never overflows
-    d = np.fmod(ta, period).astype(dtype) - np.fmod(tb, period).astype(dtype)
-    d = d - period * np.round(d / period)
-    d = np.where(d <= -half, d + period, d)
-    d = np.where(d > half, d - period, d).astype(dtype, copy=False)
+    d = _wrapped_difference(
+        ta.astype(dtype, copy=False), tb.astype(dtype, copy=False), half, ArrayOps
+    )
     return d if d.ndim else d[()]
+
+
+def _wrapped_difference(a: Any, b: Any, half: float, xp: Ops) -> Any:
+    """``a - b`` wrapped into ``(-half, half]``, each angle first reduced exactly (fmod
+    is exact) so that the difference never overflows."""
+    period = 2.0 * half
+    d = xp.fmod(a, period) - xp.fmod(b, period)
+    d = d - period * xp.rint(d / period)
+    d = xp.where(d <= -half, d + period, d)
+    return xp.where(d > half, d - period, d)

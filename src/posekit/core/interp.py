@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, broadcast_shapes, fast_floats, raise_where
+from .._checks import FloatArray, as_real, broadcast_shapes, fast_float, raise_where
 from ._ops import F64, ArrayOps, Ops, ScalarOps, assemble
 from .quaternions import _r_entries, _shepperd_single, q2r, r2q, unit_quaternion
 from .rotations import hom_entries
@@ -154,11 +154,10 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     >>> Ts.shape, Ts[2, :3, 3]
     ((5, 4, 4), array([1., 0., 0.]))
     """
-    fs = fast_floats((s if s is not None else T1,))
-    if fs is not None:
+    frac = fast_float(s if s is not None else T1)
+    if frac is not None:
         one = s is None
         e1, e0 = _flat(T0 if one else T1), None if one else _flat(T0)
-        frac = fs[0]
         if (
             e1 is not None
             and (one or (e0 is not None and len(e0) == len(e1)))

@@ -24,6 +24,14 @@ Jacobians
 small angles
     A, B, C, D and the coefficients of Q use their Taylor series below θ = 0.1, where the
     closed forms divide small differences by small numbers.
+huge and tiny vectors
+    ω is rescaled, ``ω = m u`` with ``|u|`` near 1 (:func:`~posekit.core._ops.scaled`), and
+    each coefficient is taken times the power of m it meets, ``X m^k = X θ^k / |u|^k``, so
+    no square of a component overflows or underflows. Any ω whose norm θ is a finite float
+    gives a finite rotation, ``angvec2r(θ, ω / θ)`` to rounding (sin θ and cos θ of the
+    float θ, reduced exactly; beyond ~1e16 the angle means no more than that float). An ω
+    whose norm exceeds the float range (components near 1e308) is a ``ValueError`` naming
+    ``x``.
 """
 
 from __future__ import annotations
@@ -58,6 +66,9 @@ __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2s
 #: ``eps / θ²`` relative, which the powers of θ they multiply bring back to rounding.
 _SMALL = 0.1
 
+#: Above this |φ|, Q is evaluated on the unit vector φ / |φ| (its terms are cubic in φ).
+_CUBE_SAFE = 1e60
+
 _SINGULAR = (
     "x: the inverse Jacobian is not finite: |ω| is a non-zero multiple of 2π, or so large "
     "that its entries overflow"
@@ -83,6 +94,8 @@ _D = tuple(
 
 def _series(t2: Any, coeffs: tuple[float, ...]) -> Any:
     """``Σ coeffs[k] t2^k`` by Horner's rule."""
+    if type(t2) is float and t2 == 0.0:
+        return coeffs[0]  # the same value: a shortcut for the single-pose path's t2 = 0
     out = coeffs[-1]
     for c in coeffs[-2::-1]:
         out = out * t2 + c
@@ -103,23 +116,25 @@ def _parts(theta: Any, r: Any, xp: Ops) -> tuple[Any, ...]:
     return small, ts, xp.where(small, 1.0, r), tm * tm, xp.sin(ts), xp.sin(0.5 * ts)
 
 
-def _abc(theta: Any, r: Any, m: Any, xp: Ops) -> tuple[Any, Any, Any, Any]:
-    """``(A m, B m², B m, C m²)`` for ``ω = m u``, ``|u| = r``, ``θ = m r``.
+def _abc(parts: tuple[Any, ...], m: Any, xp: Ops, twist: bool) -> tuple[Any, ...]:
+    """``(A m, B m²)``, and with ``twist`` also ``(B m, C m²)``, for ``ω = m u``,
+    ``|u| = r``, ``θ = m r`` (``parts`` is :func:`_parts` of θ and r).
 
-    ``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``. Scaled by powers of m
-    they act on u rather than ω: ``A [ω]x = (A m) [u]x`` and so on. Written through
-    ``X m^k = X θ^k / r^k`` they neither overflow nor underflow for any finite θ.
+    ``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``; times powers of m
+    they act on u: ``exp([ω]x) = I + (A m) [u]x + (B m²) [u]x²`` and
+    ``V = J_l = I + (B m) [u]x + (C m²) [u]x²``. Written through ``X m^k = X θ^k / r^k``
+    they neither overflow nor underflow for any finite θ.
     """
-    small, ts, rs, t2, s, h = _parts(theta, r, xp)
+    small, ts, rs, t2, s, h = parts
     hh = 2.0 * h * h
-    sb, sc = _series(t2, _B), _series(t2, _C)
-    mm = m * xp.where(small, m, 1.0)  # m² where it is used; no overflow elsewhere
-    return (
-        xp.where(small, _series(t2, _A) * m, s / rs),
-        xp.where(small, sb * mm, hh / (rs * rs)),
-        xp.where(small, sb * m, hh / ts / rs),
-        xp.where(small, sc * mm, (ts - s) / ts / (rs * rs)),
-    )
+    sb = _series(t2, _B)
+    mm = m * m if type(m) is float else m * xp.where(small, m, 1.0)  # no overflow warning
+    a = xp.where(small, _series(t2, _A) * m, s / rs)
+    b = xp.where(small, sb * mm, hh / (rs * rs))
+    if not twist:
+        return a, b
+    b1 = xp.where(small, sb * m, hh / ts / rs)
+    return a, b, b1, xp.where(small, _series(t2, _C) * mm, (ts - s) / ts / (rs * rs))
 
 
 def _d(theta: Any, xp: Ops, r: Any = None, m: Any = 1.0) -> Any:
@@ -134,18 +149,23 @@ def _d(theta: Any, xp: Ops, r: Any = None, m: Any = 1.0) -> Any:
     return xp.where(small, _series(tm * tm, _D) * m * xp.where(small, m, 1.0), direct)
 
 
-def _rotvec(w: Any, batch: tuple[int, ...] | None, xp: Ops) -> tuple[Any, Any, Any, Any]:
+def _rotvec(w: Any, batch: tuple[int, ...] | None) -> tuple[Any, Any, Any, Any]:
     """``(u, r, m, θ)``: the rotation vector ``ω = m u`` rescaled (:func:`scaled`), with
     ``r = |u|`` and ``θ = |ω| = m r``, computed without overflow or underflow.
 
     Raises ``ValueError`` naming ``x`` where ``|ω|`` itself exceeds the float range.
     """
     u, n2, m = scaled(w, batch)
-    r = xp.sqrt(n2)
-    theta = m * r
-    bad = theta == math.inf
-    if bad if batch is None else np.any(bad):
-        raise_where(bad, _HUGE)
+    if batch is None:
+        r = math.sqrt(n2)
+        theta = m * r
+        if theta == math.inf:
+            raise ValueError(_HUGE)
+        return u, r, m, theta
+    r = np.sqrt(n2)
+    with np.errstate(over="ignore"):
+        theta = m * r
+    raise_where(theta == np.inf, _HUGE)
     return u, r, m, theta
 
 
@@ -219,6 +239,14 @@ def trexp(x: object) -> FloatArray:
     -------
     ndarray, shape (..., 3, 3) or (..., 4, 4)
 
+    Raises
+    ------
+    ValueError
+        For a ``(..., 3, 3)`` or ``(..., 4, 4)`` input that is not in so(3) or se(3), or a
+        rotation vector whose norm exceeds the float range. Any other finite ω, however
+        large (1e200) or small (subnormal), gives a finite result: for a huge θ the
+        rotation ``angvec2r(θ, ω / θ)`` of the float θ.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -228,12 +256,12 @@ def trexp(x: object) -> FloatArray:
     array([1., 2., 3.])
     """
     c, batch, dtype, xp = _tangent(x)
-    u, n, m, theta = _rotvec(c[-3:], batch, xp)
-    a, b, b1, c2 = _abc(theta, n, m, xp)
+    u, n, m, theta = _rotvec(c[-3:], batch)
+    a, b, *bc = _abc(_parts(theta, n, xp), m, xp, len(c) == 6)
     r = rodrigues(a, b, *u)
-    if len(c) == 3:
+    if not bc:
         return matrix_out(r, batch, dtype, False)
-    t = _vmul(u, c[:3], b1, c2)
+    t = _vmul(u, c[:3], *bc)
     return assemble(hom_entries(r, t), batch, 4, dtype)
 
 
@@ -321,11 +349,11 @@ def tr2adjoint(T: object) -> FloatArray:
 
 
 def _so3_jac(w: FloatArray, left: bool, inv: bool) -> FloatArray:
-    u, r, m, theta = _rotvec([w[..., k] for k in range(3)], w.shape[:-1], ArrayOps)
+    u, r, m, theta = _rotvec([w[..., k] for k in range(3)], w.shape[:-1])
     if inv:
         a, b = (-0.5 if left else 0.5) * m, _d(theta, ArrayOps, r, m)
     else:
-        _, _, b1, b = _abc(theta, r, m, ArrayOps)
+        b1, b = _abc(_parts(theta, r, ArrayOps), m, ArrayOps, True)[2:]
         a = b1 if left else -b1
     return assemble(rodrigues(a, b, *u), w.shape[:-1], 3, w.dtype)
 
@@ -337,7 +365,11 @@ def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
     + C4 (φxρxφxφx + φxφxρxφx)`` with ``C3 = (1/2 - B)/θ²`` and ``C4 = (3C - B)/(2θ²)``,
     evaluated for ``φ = m u`` with each coefficient times the power of m it meets.
     """
-    u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1], ArrayOps)
+    u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1])
+    # Q has cubes of φ: make u a unit vector wherever |φ|³ times its coefficient could
+    # overflow (beyond the range of scaled's squares)
+    f = np.where(theta > _CUBE_SAFE, r, 1.0)
+    u, m, r = [x / f for x in u], m * f, r / f
     small, ts, rs, t2, s, h = _parts(theta, r, ArrayOps)
     hh = 2.0 * h * h
     one_s = (ts - s) / ts  # C θ²
@@ -401,6 +433,14 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     -------
     ndarray, shape (..., 3, 3) or (..., 6, 6)
 
+    Raises
+    ------
+    ValueError
+        For a rotation vector whose norm exceeds the float range, or an inverse Jacobian
+        that is not finite: at ``|ω| = 2πk`` (k ≠ 0), where ``J`` is singular, or for a
+        ``|ω|`` so large that the entries overflow (the SE(3) inverse grows as ``|ω|³``).
+        Any other finite x, however large or small, gives a finite Jacobian.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -427,6 +467,14 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     Returns
     -------
     ndarray, shape (..., 3, 3) or (..., 6, 6)
+
+    Raises
+    ------
+    ValueError
+        For a rotation vector whose norm exceeds the float range, or an inverse Jacobian
+        that is not finite: at ``|ω| = 2πk`` (k ≠ 0), where ``J`` is singular, or for a
+        ``|ω|`` so large that the entries overflow (the SE(3) inverse grows as ``|ω|³``).
+        Any other finite x, however large or small, gives a finite Jacobian.
 
     Examples
     --------
