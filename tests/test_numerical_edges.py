@@ -118,6 +118,18 @@ def test_jacobians_at_every_scale_are_finite_and_satisfy_jl_equals_ad_jr(
             assert np.isfinite(Ji).all()
 
 
+@given(unit_vectors(), st.integers(min_value=-145, max_value=124), st.booleans())
+def test_float32_rotation_vectors_at_every_scale(n: np.ndarray, e: int, twist: bool) -> None:
+    w = np.ldexp(n, e).astype(np.float32)
+    x = np.concatenate((np.array([1.0, -2.0, 0.5], np.float32), w)) if twist else w
+    T, Jl, Jr = pk.trexp(x), pk.trjacl(x), pk.trjacr(x)
+    for a in (T, Jl, Jr):
+        assert a.dtype == np.float32
+        assert np.isfinite(a).all()
+    assert orthonormality(T[:3, :3].astype(float)) <= 1e-6
+    assert max_err(Jl, pk.tr2adjoint(pk.trexp(x)) @ Jr) <= 2e-6
+
+
 @pytest.mark.parametrize(
     "f", [pk.trexp, pk.trjacl, pk.trjacr, lambda x: pk.trjacl(x, inv=True)], ids=str
 )
@@ -127,7 +139,9 @@ def test_jacobians_at_every_scale_are_finite_and_satisfy_jl_equals_ad_jr(
 def test_rotation_vectors_whose_norm_overflows_are_refused_naming_x(
     f: Callable[[object], object], x: object
 ) -> None:
-    with pytest.raises(ValueError, match=r"^x: expected a rotation vector whose norm fits"):
+    with pytest.raises(
+        ValueError, match=r"^x: expected a rotation vector whose norm is a finite float"
+    ):
         f(x)
 
 
@@ -185,6 +199,15 @@ def test_the_weights_of_the_issue_give_the_same_pose() -> None:
     tiny = np.array([1.0, 1.0, 2.0])
     np.testing.assert_array_equal(pk.trmean(T, tiny * 5e-324), pk.trmean(T, tiny))
     np.testing.assert_array_equal(pk.qmean(pk.r2q(T), tiny * 5e-324), pk.qmean(pk.r2q(T), tiny))
+
+
+def test_trmean_of_huge_translations_is_finite() -> None:
+    T = pk.transl([[1.5e308, -1e308, 0.0], [1.7e308, -1.7e308, 1.0], [1.6e308, 1e308, 2.0]])
+    Tm = pk.trmean(T, (1.0, 1.0, 2.0))
+    ref = [float((Fraction(1.5e308) + Fraction(1.7e308) + 2 * Fraction(1.6e308)) / 4), 0.0, 1.25]
+    ref[1] = float((Fraction(-1e308) + Fraction(-1.7e308) + 2 * Fraction(1e308)) / 4)
+    np.testing.assert_allclose(Tm[:3, 3], ref, rtol=1e-15)
+    np.testing.assert_array_equal(Tm[:3, :3], np.eye(3))
 
 
 @given(st.integers(0, 2**32 - 1), st.integers(-1074, 1023), st.floats(0.5, 2.0))

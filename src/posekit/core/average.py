@@ -137,7 +137,7 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     """Mean of rotations (chordal L2) or of poses (and translations averaged).
 
     ``R̄ = argmin Σ wᵢ |R - Rᵢ|²_F`` (through :func:`qmean`); for 4x4 transforms
-    ``t̄ = Σ wᵢ tᵢ / Σ wᵢ``.
+    ``t̄ = Σ wᵢ tᵢ / Σ wᵢ``, without overflow for weights or translations near 1e308.
 
     Parameters
     ----------
@@ -173,7 +173,12 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     a = np.asarray(T, dtype=R.dtype)
     if a.shape[-1] == 3:
         return Rm
-    t = (w[..., None] * a[..., :3, 3]).sum(axis=axes) / w.sum(axis=axes)[..., None]
+    t = a[..., :3, 3]
+    big = float(np.abs(t).max()) if t.size else 0.0
+    # huge translations (a sum could overflow): average 2^-e t, scaled exactly
+    e = math.frexp(big)[1] if big > math.sqrt(float(np.finfo(t.dtype).max)) else 0
+    t = (w[..., None] * np.ldexp(t, -e)).sum(axis=axes) / w.sum(axis=axes)[..., None]
+    t = np.ldexp(t, e) if e else t
     out = np.zeros((*Rm.shape[:-2], 4, 4), dtype=Rm.dtype)
     out[..., :3, :3] = Rm
     out[..., :3, 3] = t

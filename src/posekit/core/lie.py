@@ -66,14 +66,18 @@ __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2s
 #: ``eps / θ²`` relative, which the powers of θ they multiply bring back to rounding.
 _SMALL = 0.1
 
-#: Above this |φ|, Q is evaluated on the unit vector φ / |φ| (its terms are cubic in φ).
-_CUBE_SAFE = 1e60
+#: Above this |φ|, Q is evaluated on the unit vector φ / |φ|: its terms are cubic in φ
+#: and their coefficients carry one more power (|φ|⁴ stays below the float range).
+_CUBE_SAFE = {np.dtype(np.float64): 1e60, np.dtype(np.float32): 1e7}
 
 _SINGULAR = (
     "x: the inverse Jacobian is not finite: |ω| is a non-zero multiple of 2π, or so large "
     "that its entries overflow"
 )
-_HUGE = "x: expected a rotation vector whose norm fits a float (below 1.8e308), got a larger one"
+_HUGE = (
+    "x: expected a rotation vector whose norm is a finite float (below 1.8e308 in float64, "
+    "3.4e38 in float32), got a larger one"
+)
 
 
 def _taylor(term: Any) -> tuple[float, ...]:
@@ -368,7 +372,7 @@ def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
     u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1])
     # Q has cubes of φ: make u a unit vector wherever |φ|³ times its coefficient could
     # overflow (beyond the range of scaled's squares)
-    f = np.where(theta > _CUBE_SAFE, r, 1.0)
+    f = np.where(theta > _CUBE_SAFE.get(phi.dtype, 1e60), r, 1.0)
     u, m, r = [x / f for x in u], m * f, r / f
     small, ts, rs, t2, s, h = _parts(theta, r, ArrayOps)
     hh = 2.0 * h * h
