@@ -196,3 +196,28 @@ def raise_where(bad: Any, message: str) -> None:
             "" if b.ndim == 0 else f" (at batch index {tuple(int(i) for i in np.argwhere(b)[0])})"
         )
         raise ValueError(message + where)
+
+
+def fast_float(value: object) -> float | None:
+    """``float(value)`` for one of :data:`FAST_SCALARS`, else None (see :func:`fast_floats`)."""
+    if type(value) in FAST_SCALARS:
+        try:
+            return float(value)  # type: ignore[arg-type]
+        except OverflowError:
+            return None
+    return None
+
+
+def fast_floats(values: Any) -> list[float] | None:
+    """The Python floats of a sequence of :data:`FAST_SCALARS`, or None.
+
+    The gate of the single-pose fast paths for Python input: None for an element of any
+    other type and for an integer too large for a float (``10**400``), so that the caller
+    takes its validated path, whose message names the argument, instead of letting
+    ``float()`` raise a bare ``OverflowError``.
+    """
+    try:
+        out = [float(x) for x in values if type(x) in FAST_SCALARS]
+    except OverflowError:
+        return None
+    return out if len(out) == len(values) else None

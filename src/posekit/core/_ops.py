@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from .._checks import FAST_SCALARS, FloatArray, raise_where
+from .._checks import FloatArray, as_real, fast_floats, raise_where
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -34,6 +34,10 @@ def _wrap_scalar(a: float) -> float:
 def _wrap_array(a: Any) -> Any:
     a = np.where(a > PI, a - TWO_PI, a)
     return np.where(a <= -PI, a + TWO_PI, a)
+
+
+def _rint_scalar(a: float) -> float:
+    return float(round(a))  # ties to even, as np.rint
 
 
 def _polar_scalar(y: float, x: float, tol: float) -> tuple[float, float, float, float]:
@@ -56,7 +60,8 @@ def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
 class ScalarOps:
     """Operations on Python floats, for the single-pose fast path.
 
-    Besides the elementary functions: ``wrap(a)`` maps an angle in (-3π, 3π] into
+    Besides the elementary functions (``fmod`` exact, ``rint`` rounding ties to even):
+    ``wrap(a)`` maps an angle in (-3π, 3π] into
     (-π, π]; ``polar(y, x, tol)`` gives ``(r, θ, cos θ, sin θ)`` of the point (x, y) with
     θ in (-π, π], and ``(r, 0, 1, 0)`` where ``r <= tol``.
     """
@@ -66,6 +71,8 @@ class ScalarOps:
     sqrt = staticmethod(math.sqrt)
     cos = staticmethod(math.cos)
     sin = staticmethod(math.sin)
+    fmod = staticmethod(math.fmod)
+    rint = staticmethod(_rint_scalar)
 
     wrap = staticmethod(_wrap_scalar)
     polar = staticmethod(_polar_scalar)
@@ -83,6 +90,8 @@ class ArrayOps:
     sqrt = staticmethod(np.sqrt)
     cos = staticmethod(np.cos)
     sin = staticmethod(np.sin)
+    fmod = staticmethod(np.fmod)
+    rint = staticmethod(np.rint)
     where = staticmethod(np.where)
     wrap = staticmethod(_wrap_array)
     polar = staticmethod(_polar_array)
@@ -157,9 +166,10 @@ def single_vector(v: object, n: int) -> list[float] | None:
             return None
         e: list[float] = v.tolist()  # type: ignore[attr-defined]
     elif (t is list or t is tuple) and len(v) == n:  # type: ignore[arg-type]
-        if not all(type(x) in FAST_SCALARS for x in v):  # type: ignore[attr-defined]
+        f = fast_floats(v)
+        if f is None:
             return None
-        e = [float(x) for x in v]  # type: ignore[attr-defined]
+        e = f
     else:
         return None
     if not math.isfinite(sum(e)):
@@ -212,6 +222,18 @@ def unit_rows(v: FloatArray, name: str, noun: str = "vector") -> list[Any]:
     raise_where(n2 == 0.0, f"{name}: expected a non-zero {noun}, got a zero vector")
     n = np.sqrt(n2)
     return [x / n for x in c]
+
+
+def as_points(x: object, name: str) -> FloatArray:
+    """``x`` as points given as rows, shape ``(..., 3)``; points given as columns,
+    ``(3, N)`` with N != 3, get an error that says so."""
+    a = as_real(x, name)
+    if a.ndim >= 1 and a.shape[-1] == 3:
+        return a
+    hint = ""
+    if a.ndim >= 2 and a.shape[-2] == 3:
+        hint = f"; points are rows: pass {name}.T"
+    raise ValueError(f"{name}: expected shape (..., 3), got shape {tuple(a.shape)}{hint}")
 
 
 def row_norms(v: FloatArray) -> Any:

@@ -24,6 +24,14 @@ Jacobians
 small angles
     A, B, C, D and the coefficients of Q use their Taylor series below θ = 0.1, where the
     closed forms divide small differences by small numbers.
+huge and tiny vectors
+    ω is rescaled, ``ω = m u`` with ``|u|`` near 1 (:func:`~posekit.core._ops.scaled`), and
+    each coefficient is taken times the power of m it meets, ``X m^k = X θ^k / |u|^k``, so
+    no square of a component overflows or underflows. Any ω whose norm θ is a finite float
+    gives a finite rotation, ``angvec2r(θ, ω / θ)`` to rounding (sin θ and cos θ of the
+    float θ, reduced exactly; beyond ~1e16 the angle means no more than that float). An ω
+    whose norm exceeds the float range (components near 1e308) is a ``ValueError`` naming
+    ``x``.
 """
 
 from __future__ import annotations
@@ -41,6 +49,7 @@ from ._ops import (
     assemble,
     blockwise,
     row_norms,
+    scaled,
     single_vector,
     stack_last,
     unit_rows,
@@ -56,6 +65,19 @@ __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2s
 #: truncation error there is below 1e-20; above it the closed forms lose at most
 #: ``eps / θ²`` relative, which the powers of θ they multiply bring back to rounding.
 _SMALL = 0.1
+
+#: Above this |φ|, Q is evaluated on the unit vector φ / |φ|: its terms are cubic in φ
+#: and their coefficients carry one more power (|φ|⁴ stays below the float range).
+_CUBE_SAFE = {np.dtype(np.float64): 1e60, np.dtype(np.float32): 1e7}
+
+_SINGULAR = (
+    "x: the inverse Jacobian is not finite: |ω| is a non-zero multiple of 2π, or so large "
+    "that its entries overflow"
+)
+_HUGE = (
+    "x: expected a rotation vector whose norm is a finite float (below 1.8e308 in float64, "
+    "3.4e38 in float32), got a larger one"
+)
 
 
 def _taylor(term: Any) -> tuple[float, ...]:
@@ -76,6 +98,8 @@ _D = tuple(
 
 def _series(t2: Any, coeffs: tuple[float, ...]) -> Any:
     """``Σ coeffs[k] t2^k`` by Horner's rule."""
+    if type(t2) is float and t2 == 0.0:
+        return coeffs[0]  # the same value: a shortcut for the single-pose path's t2 = 0
     out = coeffs[-1]
     for c in coeffs[-2::-1]:
         out = out * t2 + c
@@ -86,25 +110,67 @@ def _cross(a: Any, b: Any) -> tuple[Any, Any, Any]:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _abc(theta: Any, xp: Ops) -> tuple[Any, Any, Any]:
-    """``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``."""
-    t2 = theta * theta
+def _parts(theta: Any, r: Any, xp: Ops) -> tuple[Any, ...]:
+    """``(small, θs, rs, θ², sin θs, sin(θs/2))``: θ and r replaced by 1 where θ is small
+    (the double where: the closed forms never see 0), θ² by 0 where θ is not small (no
+    overflow for huge θ)."""
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
-    s, h = xp.sin(ts), xp.sin(0.5 * ts)
-    a = xp.where(small, _series(t2, _A), s / ts)
-    b = xp.where(small, _series(t2, _B), 2.0 * h * h / (ts * ts))
-    c = xp.where(small, _series(t2, _C), (ts - s) / (ts * ts * ts))
-    return a, b, c
+    tm = xp.where(small, theta, 0.0)
+    return small, ts, xp.where(small, 1.0, r), tm * tm, xp.sin(ts), xp.sin(0.5 * ts)
 
 
-def _d(theta: Any, xp: Ops) -> Any:
-    """``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in ``V⁻¹``."""
+def _abc(parts: tuple[Any, ...], m: Any, xp: Ops, twist: bool) -> tuple[Any, ...]:
+    """``(A m, B m²)``, and with ``twist`` also ``(B m, C m²)``, for ``ω = m u``,
+    ``|u| = r``, ``θ = m r`` (``parts`` is :func:`_parts` of θ and r).
+
+    ``A = sin θ/θ``, ``B = (1 - cos θ)/θ²``, ``C = (θ - sin θ)/θ³``; times powers of m
+    they act on u: ``exp([ω]x) = I + (A m) [u]x + (B m²) [u]x²`` and
+    ``V = J_l = I + (B m) [u]x + (C m²) [u]x²``. Written through ``X m^k = X θ^k / r^k``
+    they neither overflow nor underflow for any finite θ.
+    """
+    small, ts, rs, t2, s, h = parts
+    hh = 2.0 * h * h
+    sb = _series(t2, _B)
+    mm = m * m if type(m) is float else m * xp.where(small, m, 1.0)  # no overflow warning
+    a = xp.where(small, _series(t2, _A) * m, s / rs)
+    b = xp.where(small, sb * mm, hh / (rs * rs))
+    if not twist:
+        return a, b
+    b1 = xp.where(small, sb * m, hh / ts / rs)
+    return a, b, b1, xp.where(small, _series(t2, _C) * mm, (ts - s) / ts / (rs * rs))
+
+
+def _d(theta: Any, xp: Ops, r: Any = None, m: Any = 1.0) -> Any:
+    """``D m²`` with ``D = (1 - (θ/2) cot(θ/2)) / θ²``, the coefficient of ``[ω]x²`` in
+    ``V⁻¹`` (``r = θ / m`` as in :func:`_abc`; ``r`` None for ``m = 1``)."""
     small = theta < _SMALL
     ts = xp.where(small, 1.0, theta)
+    rs = ts if r is None else xp.where(small, 1.0, r)
     half = 0.5 * ts
-    direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (ts * ts)
-    return xp.where(small, _series(theta * theta, _D), direct)
+    direct = (1.0 - half * xp.cos(half) / xp.sin(half)) / (rs * rs)
+    tm = xp.where(small, theta, 0.0)
+    return xp.where(small, _series(tm * tm, _D) * m * xp.where(small, m, 1.0), direct)
+
+
+def _rotvec(w: Any, batch: tuple[int, ...] | None) -> tuple[Any, Any, Any, Any]:
+    """``(u, r, m, θ)``: the rotation vector ``ω = m u`` rescaled (:func:`scaled`), with
+    ``r = |u|`` and ``θ = |ω| = m r``, computed without overflow or underflow.
+
+    Raises ``ValueError`` naming ``x`` where ``|ω|`` itself exceeds the float range.
+    """
+    u, n2, m = scaled(w, batch)
+    if batch is None:
+        r = math.sqrt(n2)
+        theta = m * r
+        if theta == math.inf:
+            raise ValueError(_HUGE)
+        return u, r, m, theta
+    r = np.sqrt(n2)
+    with np.errstate(over="ignore"):
+        theta = m * r
+    raise_where(theta == np.inf, _HUGE)
+    return u, r, m, theta
 
 
 def _vmul(w: Any, u: Any, b: Any, c: Any) -> tuple[Any, Any, Any]:
@@ -177,6 +243,14 @@ def trexp(x: object) -> FloatArray:
     -------
     ndarray, shape (..., 3, 3) or (..., 4, 4)
 
+    Raises
+    ------
+    ValueError
+        For a ``(..., 3, 3)`` or ``(..., 4, 4)`` input that is not in so(3) or se(3), or a
+        rotation vector whose norm exceeds the float range. Any other finite ω, however
+        large (1e200) or small (subnormal), gives a finite result: for a huge θ the
+        rotation ``angvec2r(θ, ω / θ)`` of the float θ.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -186,13 +260,12 @@ def trexp(x: object) -> FloatArray:
     array([1., 2., 3.])
     """
     c, batch, dtype, xp = _tangent(x)
-    w = c[-3:]
-    theta = xp.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
-    a, b, cc = _abc(theta, xp)
-    r = rodrigues(a, b, *w)
-    if len(c) == 3:
+    u, n, m, theta = _rotvec(c[-3:], batch)
+    a, b, *bc = _abc(_parts(theta, n, xp), m, xp, len(c) == 6)
+    r = rodrigues(a, b, *u)
+    if not bc:
         return matrix_out(r, batch, dtype, False)
-    t = _vmul(w, c[:3], b, cc)
+    t = _vmul(u, c[:3], *bc)
     return assemble(hom_entries(r, t), batch, 4, dtype)
 
 
@@ -280,31 +353,45 @@ def tr2adjoint(T: object) -> FloatArray:
 
 
 def _so3_jac(w: FloatArray, left: bool, inv: bool) -> FloatArray:
-    theta = np.sqrt(np.einsum("...i,...i->...", w, w))
+    u, r, m, theta = _rotvec([w[..., k] for k in range(3)], w.shape[:-1])
     if inv:
-        a, b = (-0.5 if left else 0.5), _d(theta, ArrayOps)
+        a, b = (-0.5 if left else 0.5) * m, _d(theta, ArrayOps, r, m)
     else:
-        _, b1, c1 = _abc(theta, ArrayOps)
-        a, b = (b1 if left else -b1), c1
-    return assemble(rodrigues(a, b, w[..., 0], w[..., 1], w[..., 2]), w.shape[:-1], 3, w.dtype)
+        b1, b = _abc(_parts(theta, r, ArrayOps), m, ArrayOps, True)[2:]
+        a = b1 if left else -b1
+    return assemble(rodrigues(a, b, *u), w.shape[:-1], 3, w.dtype)
 
 
 def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
-    """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian."""
-    theta = np.sqrt(np.einsum("...i,...i->...", phi, phi))
-    t2 = theta * theta
-    small = theta < _SMALL
-    ts2 = np.where(small, 1.0, t2)
-    _, b, c = _abc(theta, ArrayOps)
-    c3 = np.where(small, _series(t2, _C3), (0.5 - b) / ts2)
-    c4 = np.where(small, _series(t2, _C4), (3.0 * c - b) / (2.0 * ts2))
-    P, Rh = skew(phi), skew(rho)
+    """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian.
+
+    ``Q = ρx/2 + C (φxρx + ρxφx + φxρxφx) + C3 (φxφxρx + ρxφxφx - 3 φxρxφx)
+    + C4 (φxρxφxφx + φxφxρxφx)`` with ``C3 = (1/2 - B)/θ²`` and ``C4 = (3C - B)/(2θ²)``,
+    evaluated for ``φ = m u`` with each coefficient times the power of m it meets.
+    """
+    u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1])
+    # Q has cubes of φ: make u a unit vector wherever |φ|³ times its coefficient could
+    # overflow (beyond the range of scaled's squares)
+    f = np.where(theta > _CUBE_SAFE.get(phi.dtype, 1e60), r, 1.0)
+    u, m, r = [x / f for x in u], m * f, r / f
+    small, ts, rs, t2, s, h = _parts(theta, r, ArrayOps)
+    hh = 2.0 * h * h
+    one_s = (ts - s) / ts  # C θ²
+    c1 = np.where(small, _series(t2, _C) * m, one_s / ts / rs)
+    ms = np.where(small, m, 1.0)  # m where its powers are used; no overflow elsewhere
+    c2 = np.where(small, _series(t2, _C) * (ms * ms), one_s / (rs * rs))
+    c3 = np.where(small, _series(t2, _C3) * (ms * ms), (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = np.where(
+        small, _series(t2, _C4) * (ms * ms * ms), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs)
+    )
+    P, Rh = skew(np.stack(u, axis=-1)), skew(rho)
     PR, RP = P @ Rh, Rh @ P
     PRP = P @ RP
     k = (..., None, None)
     return (
         0.5 * Rh
-        + c[k] * (PR + RP + PRP)
+        + c1[k] * (PR + RP)
+        + c2[k] * PRP
         + c3[k] * (P @ PR + RP @ P - 3.0 * PRP)
         + c4[k] * (PRP @ P + P @ PRP)
     )
@@ -314,15 +401,19 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     a = as_real(x, "x")
     if a.ndim < 1 or a.shape[-1] not in (3, 6):
         raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")
-    if a.shape[-1] == 3:
-        return _so3_jac(a, left, inv)
-    rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
-    J = _so3_jac(phi, True, inv)
-    Q = _q_matrix(rho, phi)
-    out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
-    out[..., :3, :3] = J
-    out[..., 3:, 3:] = J
-    out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if a.shape[-1] == 3:
+            out = _so3_jac(a, left, inv)
+        else:
+            rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
+            J = _so3_jac(phi, True, inv)
+            Q = _q_matrix(rho, phi)
+            out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
+            out[..., :3, :3] = J
+            out[..., 3:, 3:] = J
+            out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    if inv:
+        raise_where(~np.isfinite(out).all(axis=(-2, -1)), _SINGULAR)
     return out
 
 
@@ -345,6 +436,14 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     Returns
     -------
     ndarray, shape (..., 3, 3) or (..., 6, 6)
+
+    Raises
+    ------
+    ValueError
+        For a rotation vector whose norm exceeds the float range, or an inverse Jacobian
+        that is not finite: at ``|ω| = 2πk`` (k ≠ 0), where ``J`` is singular, or for a
+        ``|ω|`` so large that the entries overflow (the SE(3) inverse grows as ``|ω|³``).
+        Any other finite x, however large or small, gives a finite Jacobian.
 
     Examples
     --------
@@ -372,6 +471,14 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     Returns
     -------
     ndarray, shape (..., 3, 3) or (..., 6, 6)
+
+    Raises
+    ------
+    ValueError
+        For a rotation vector whose norm exceeds the float range, or an inverse Jacobian
+        that is not finite: at ``|ω| = 2πk`` (k ≠ 0), where ``J`` is singular, or for a
+        ``|ω|`` so large that the entries overflow (the SE(3) inverse grows as ``|ω|³``).
+        Any other finite x, however large or small, gives a finite Jacobian.
 
     Examples
     --------
