@@ -243,7 +243,7 @@ def test_check_and_atol() -> None:
         (lambda: UnitQuaternion() @ [1, 2, 3], TypeError, "@ composes poses"),
         (lambda: np.ones(3) * UnitQuaternion(), TypeError, "points go on the right"),
         (lambda: UnitQuaternion() + SO3(), TypeError, "unsupported operand"),
-        (lambda: UnitQuaternion() * [1, 2], ValueError, r"v: expected shape \(\.\.\., 3\)"),
+        (lambda: UnitQuaternion() * [1, 2], ValueError, r"points: expected shape \(\.\.\., 3\)"),
         (lambda: UnitQuaternion().angle(one), TypeError, "other: expected UnitQuaternion, got"),
         (lambda: UnitQuaternion().dot(SO3()), TypeError, "other: expected UnitQuaternion"),
         (

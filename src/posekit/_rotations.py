@@ -47,8 +47,11 @@ def operand_error(left: object, op: str, right: object) -> TypeError:
     return TypeError(f"{a} {op} {b}: expected a {a} or points of shape (..., 3)")
 
 
-def points_error(exc: ValueError, points: object) -> ValueError:
-    """The error of ``pose * points`` for points that do not read as rows ``(..., 3)``."""
+def points_error(exc: ValueError, points: object, name: str = "points") -> ValueError:
+    """The error of ``pose * points`` for points that do not read as rows ``(..., 3)``.
+
+    ``name`` is the core function's name for the points; the message says ``points``.
+    """
     shape = getattr(points, "shape", None)
     if shape is None and isinstance(points, (list, tuple)):
         try:
@@ -60,6 +63,9 @@ def points_error(exc: ValueError, points: object) -> ValueError:
             f"points: expected shape (..., 3), got shape {_shape_str(tuple(shape))}; "
             "points are rows: pass P.T"
         )
+    text = str(exc)
+    if name != "points" and text.startswith(name + ": "):
+        return ValueError("points: " + text[len(name) + 2 :])
     return exc
 
 

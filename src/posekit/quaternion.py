@@ -281,7 +281,7 @@ class UnitQuaternion(Quaternion, Rotations):
             try:
                 return qvmul(self._data, other)
             except ValueError as exc:
-                raise points_error(exc, other) from None
+                raise points_error(exc, other, "v") from None
             except OverflowError:
                 raise overflow_error("points") from None
         if isinstance(other, Batched) or not real_number(other):
