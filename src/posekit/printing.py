@@ -120,7 +120,7 @@ def trprint(
     fmt : str
         Format of each number, for ``str.format``.
     label : str
-        Written before each line as ``label: ``; empty for none.
+        Written before each line, followed by a colon and a space; empty for none.
     file : file-like or None
         Where to print (anything with ``write``); ``None`` returns the text instead.
 

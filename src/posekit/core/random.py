@@ -61,7 +61,7 @@ def rand_q(rng: object = None, shape: object = ()) -> FloatArray:
 
     Returns
     -------
-    ndarray, shape (*shape, 4)
+    ndarray, shape ``(*shape, 4)``
 
     Examples
     --------
@@ -91,7 +91,7 @@ def rand_r(rng: object = None, shape: object = ()) -> FloatArray:
 
     Returns
     -------
-    ndarray, shape (*shape, 3, 3)
+    ndarray, shape ``(*shape, 3, 3)``
 
     Examples
     --------
@@ -117,7 +117,7 @@ def rand_tr(rng: object = None, shape: object = (), trange: Any = (-1.0, 1.0)) -
 
     Returns
     -------
-    ndarray, shape (*shape, 4, 4)
+    ndarray, shape ``(*shape, 4, 4)``
 
     Examples
     --------
