@@ -66,7 +66,7 @@ def rand_q(rng: object = None, shape: object = ()) -> FloatArray:
 
     Returns
     -------
-    ndarray, shape (*shape, 4)
+    ndarray, shape ``(*shape, 4)``
 
     Examples
     --------
@@ -96,7 +96,7 @@ def rand_r(rng: object = None, shape: object = ()) -> FloatArray:
 
     Returns
     -------
-    ndarray, shape (*shape, 3, 3)
+    ndarray, shape ``(*shape, 3, 3)``
 
     Examples
     --------
@@ -123,7 +123,7 @@ def rand_tr(rng: object = None, shape: object = (), trange: Any = (-1.0, 1.0)) -
 
     Returns
     -------
-    ndarray, shape (*shape, 4, 4)
+    ndarray, shape ``(*shape, 4, 4)``
 
     Raises
     ------
