@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import sys
 from pathlib import Path
 
@@ -41,11 +40,6 @@ exclude_patterns = [
     "examples/*",
     "gallery/*",
 ]
-# docs/accuracy.md is written by the benchmark harness on its own branch; until it is merged
-# the toctree's glob ``accuracy*`` matches nothing, and that one warning is dropped (below).
-# Remove ACCURACY_PENDING and its filter once docs/accuracy.md is on main.
-ACCURACY_PENDING = not (HERE / "accuracy.md").exists()
-
 # API reference: posekit_apigen writes docs/api/ from posekit.__all__ at each build.
 autosummary_generate = False
 autodoc_typehints = "none"
@@ -85,15 +79,3 @@ html_title = f"posekit {release}"
 html_static_path: list[str] = []
 html_show_sourcelink = False
 
-
-class _AccuracyPending(logging.Filter):
-    """Drop the warning that the glob ``accuracy*`` matched nothing (see ACCURACY_PENDING)."""
-
-    def filter(self, record: logging.LogRecord) -> bool:
-        return "'accuracy*' didn't match any documents" not in record.getMessage()
-
-
-def setup(app: object) -> None:
-    if ACCURACY_PENDING:
-        for handler in logging.getLogger("sphinx").handlers:
-            handler.filters.insert(0, _AccuracyPending())  # ahead of Sphinx's warning count
