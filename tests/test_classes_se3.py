@@ -234,7 +234,7 @@ def test_the_error_names_the_bad_pose_of_a_batch() -> None:
     ("call", "error", "match"),
     [
         (lambda: SE3.Trans(np.eye(4)), ValueError, r"t: expected shape \(\.\.\., 3\)"),
-        (lambda: SE3.Trans(1, 2), TypeError, "expected three angles .x, y, z. or one"),
+        (lambda: SE3.Trans(1, 2), TypeError, "expected three coordinates .x, y, z. or one"),
         (lambda: SE3.Tx("a"), TypeError, "x: expected real numbers"),
         (lambda: SE3.from_tq([0, 0, 0], [2, 0, 0, 0]), ValueError, r"\|q\| = 2"),
         (lambda: SE3.from_tq([0, 0, 0], [0, 0, 0, 0]), ValueError, "got a zero one"),

@@ -214,8 +214,8 @@ def test_float32_keeps_its_precision_and_tolerance() -> None:
     R = SO3(R32)
     assert R.A.dtype == np.float32
     assert (R * R).A.dtype == np.float32
-    SO3(R32 + np.float32(1e-6))  # within the float32 tolerance 1e-5
-    with pytest.raises(ValueError, match=r"\|RᵀR - I\| <= 1e-05"):
+    SO3(R32 + np.float32(1e-5))  # within the float32 tolerance 1e-4
+    with pytest.raises(ValueError, match=r"\|RᵀR - I\| <= 0\.0001"):
         SO3(R32 + np.float32(1e-3))
 
 
@@ -225,10 +225,10 @@ def test_inputs_are_converted_like_the_core() -> None:
 
 
 def test_atol() -> None:
-    M = pk.rotx(0.3) + 1e-8
-    with pytest.raises(ValueError, match=r"max \|RᵀR - I\| = 2\.\d*e-08"):
+    M = pk.rotx(0.3) + 1e-6
+    with pytest.raises(ValueError, match=r"max \|RᵀR - I\| = 2\.\d*e-06"):
         SO3(M)
-    assert SO3(M, atol=1e-6).isclose(SO3.Rx(0.3), atol=1e-7)
+    assert SO3(M, atol=1e-5).isclose(SO3.Rx(0.3), atol=1e-5)
 
 
 def test_isclose_and_equality() -> None:

@@ -309,12 +309,15 @@ def test_r2q_of_a_4x4_reads_the_rotation_part(rng: np.random.Generator) -> None:
 
 
 def test_r2q_of_nearly_orthonormal_matrix_is_unit(rng: np.random.Generator) -> None:
-    """The docstring: an approximately orthonormal matrix still gets a unit quaternion."""
+    """The docstring: a matrix orthonormal to within atol still gets a unit quaternion (and
+    with check=False, any matrix does)."""
     R = np.array([notes_q2r(q) for q in random_quaternions(rng, 100)])
-    R += 1e-6 * rng.normal(size=R.shape)
-    q = pk.r2q(R)
-    np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, rtol=0, atol=1e-15)
-    assert np.all(q[:, 0] >= 0.0)
+    near = R + 1e-7 * rng.normal(size=R.shape)
+    assert np.all(pk.isrot(near))
+    far = R + 1e-3 * rng.normal(size=R.shape)
+    for q in (pk.r2q(near), pk.r2q(far, check=False), pk.r2q(far, atol=1e-2)):
+        np.testing.assert_allclose(np.linalg.norm(q, axis=-1), 1.0, rtol=0, atol=1e-15)
+        assert np.all(q[:, 0] >= 0.0)
 
 
 @given(any_rotations())

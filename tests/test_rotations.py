@@ -224,10 +224,10 @@ def test_isrot_false_cases():
 
 def test_isrot_atol():
     R = pk.rotx(0.3).copy()
-    R[0, 1] += 1e-8  # |RᵀR - I| is then about 1e-8
+    R[0, 1] += 1e-5  # |RᵀR - I| is then about 1e-5
     assert pk.isrot(R) is False
-    assert pk.isrot(R, atol=1e-7) is True
-    assert pk.isrot(R, atol=1e-9) is False
+    assert pk.isrot(R, atol=1e-4) is True
+    assert pk.isrot(R, atol=1e-6) is False
     assert pk.isrot(np.eye(3), atol=0.0) is True
     with pytest.raises(ValueError, match="atol"):
         pk.isrot(np.eye(3), atol=-1e-3)
@@ -237,8 +237,11 @@ def test_isrot_float32_default_tolerance():
     R = (pk.roty(0.7) @ pk.rotx(0.2)).astype(np.float32)
     assert pk.isrot(R) is True  # rounding to float32 is about 6e-8
     R64 = R.astype(np.float64)
-    assert pk.isrot(R64) is False  # the same matrix in float64 is 1e-8 off orthonormal
-    assert pk.isrot(R64, atol=1e-5) is True
+    assert pk.isrot(R64) is True  # the same matrix in float64 is 1e-8 off orthonormal
+    assert pk.isrot(R64, atol=1e-10) is False
+    off = R + np.float32(5e-5)  # about 1e-4 off orthonormal
+    assert pk.isrot(off) is False
+    assert pk.isrot(off, atol=1e-3) is True
 
 
 # -- trnorm -----------------------------------------------------------------------------

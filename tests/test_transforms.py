@@ -316,11 +316,11 @@ def test_ishom_true_and_false():
 
 def test_ishom_batched_and_atol():
     T = _transforms(4, 52)
-    T[1, 3, 2] = 1e-8
-    T[2, :3, :3] *= 1.0 + 1e-8
+    T[1, 3, 2] = 1e-5
+    T[2, :3, :3] *= 1.0 + 1e-5
     T[3, 0, 3] = np.nan
     ok = pk.ishom(T)
     assert isinstance(ok, np.ndarray)
     np.testing.assert_array_equal(ok, [True, False, False, False])
-    np.testing.assert_array_equal(pk.ishom(T, atol=1e-7), [True, True, True, False])
+    np.testing.assert_array_equal(pk.ishom(T, atol=1e-4), [True, True, True, False])
     np.testing.assert_array_equal(pk.ishom(T.reshape(2, 2, 4, 4)), [[True, False], [False, False]])

@@ -337,7 +337,7 @@ def test_str() -> None:
             r"bottom row \(0, 0, 0, 0\)$",
         ),
         (
-            lambda: Twist3(pk.skewa(np.ones((2, 6))) + np.diag([1e-9, 0, 0, 0])),
+            lambda: Twist3(pk.skewa(np.ones((2, 6))) + np.diag([1e-5, 0, 0, 0])),
             ValueError,
             r"upper-left 3x3 block is skew-symmetric \(at batch index \(0,\)\)",
         ),

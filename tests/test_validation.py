@@ -57,7 +57,6 @@ def test_elementary_rejects_non_real(f, value, what):
         (pk.vex, "S"),
         (pk.skewa, "x"),
         (pk.vexa, "X"),
-        (pk.isrot, "R"),
         (pk.trnorm, "R"),
         (pk.tr2eul, "R"),
         (pk.tr2rpy, "R"),
@@ -66,7 +65,6 @@ def test_elementary_rejects_non_real(f, value, what):
         (pk.t2r, "T"),
         (pk.tr2rt, "T"),
         (pk.trinv, "T"),
-        (pk.ishom, "T"),
         (lambda v: pk.homtrans(v, [0.0, 0.0, 0.0]), "T"),
         (lambda v: pk.homtrans(T0, v), "points"),
         (lambda v: pk.rt2tr(v, [0.0, 0.0, 0.0]), "R"),
@@ -202,10 +200,6 @@ def test_angles_of_transform_reject_non_finite_outside_rotation(f, batched):
             r"^X: expected shape \(\.\.\., 4, 4\), got shape \(3, 3\)",
         ),
         (
-            lambda: pk.isrot(np.zeros((4, 4))),
-            r"^R: expected shape \(\.\.\., 3, 3\), got shape \(4, 4\)",
-        ),
-        (
             lambda: pk.trnorm(np.zeros(3)),
             r"^R: expected shape \(\.\.\., 3, 3\) or \(\.\.\., 4, 4\), got shape \(3,\)",
         ),
@@ -243,10 +237,6 @@ def test_angles_of_transform_reject_non_finite_outside_rotation(f, batched):
             r"^points: expected shape \(\.\.\., 3\), got shape \(4,\)",
         ),
         (lambda: pk.homtrans(R0, np.zeros((5, 2))), r"^points: .*got shape \(5, 2\)"),
-        (
-            lambda: pk.ishom(np.zeros((3, 3))),
-            r"^T: expected shape \(\.\.\., 4, 4\), got shape \(3, 3\)",
-        ),
         (
             lambda: pk.tr2eul(np.zeros((3, 4))),
             r"^R: expected shape \(\.\.\., 3, 3\) or \(\.\.\., 4, 4\), got shape \(3, 4\)",
@@ -304,21 +294,23 @@ def test_batch_shapes_do_not_broadcast(call, message):
 
 
 @pytest.mark.parametrize(
-    ("f", "names"),
+    ("f", "names", "what"),
     [
-        (pk.eul2r, "phi, theta, psi"),
-        (pk.eul2tr, "phi, theta, psi"),
-        (pk.rpy2r, "roll, pitch, yaw"),
-        (pk.rpy2tr, "roll, pitch, yaw"),
-        (lambda *a: pk.euler2r("XYZ", *a), "a, b, c"),
-        (lambda *a: pk.euler2tr("zyz", *a), "a, b, c"),
-        (pk.transl, "x, y, z"),
+        (pk.eul2r, "phi, theta, psi", "angles"),
+        (pk.eul2tr, "phi, theta, psi", "angles"),
+        (pk.rpy2r, "roll, pitch, yaw", "angles"),
+        (pk.rpy2tr, "roll, pitch, yaw", "angles"),
+        (lambda *a: pk.euler2r("XYZ", *a), "a, b, c", "angles"),
+        (lambda *a: pk.euler2tr("zyz", *a), "a, b, c", "angles"),
+        (pk.transl, "x, y, z", "coordinates"),
     ],
 )
 @pytest.mark.parametrize("n", [0, 2, 4])
-def test_wrong_number_of_angles(f, names, n):
+def test_wrong_number_of_angles(f, names, what, n):
+    """The message names the arguments and what they are: transl's are not angles."""
     with pytest.raises(
-        TypeError, match=rf"expected three angles \({names}\) or one .*got {n} positional"
+        TypeError,
+        match=rf"^{names}: expected three {what} \({names}\) or one .*got {n} positional",
     ):
         f(*[0.1] * n)
 

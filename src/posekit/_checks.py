@@ -40,18 +40,55 @@ def _all_finite(a: FloatArray) -> bool:
     return bool(np.isfinite(a).all())
 
 
+_NDARRAY_HOOKS = tuple(
+    getattr(np.ndarray, h) for h in ("__array_ufunc__", "__array_function__", "__array__")
+)
+
+
+def _plain_data(x: NDArray[Any], name: str) -> NDArray[Any]:
+    """The plain data of an ndarray subclass, where that is what its values are.
+
+    A masked array is read only with no entry masked; a subclass that redefines NumPy's
+    hooks (``__array_ufunc__``, ``__array_function__``, ``__array__``: units, lazy or
+    wrapped values) is refused; others (``np.matrix``, ``np.memmap``) are read as their
+    data.
+    """
+    if isinstance(x, np.ma.MaskedArray):
+        masked = int(np.count_nonzero(np.ma.getmaskarray(x)))
+        if masked:
+            raise ValueError(
+                f"{name}: expected an array without masked entries, got a masked array with "
+                f"{masked} of {x.size} entries masked; fill them first, e.g. "
+                f"{name}.filled(0.0), or leave those poses out"
+            )
+        return np.ma.getdata(x).view(np.ndarray)
+    cls = type(x)
+    hooks = tuple(getattr(cls, h) for h in ("__array_ufunc__", "__array_function__", "__array__"))
+    if hooks != _NDARRAY_HOOKS:
+        raise TypeError(
+            f"{name}: expected a plain NumPy array, got {describe(x)}, an ndarray subclass "
+            "whose values may not be its plain data (units, masks, lazy values); convert "
+            "it explicitly first"
+        )
+    return x.view(np.ndarray)
+
+
 def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
 
     Raises
     ------
     TypeError
-        If ``x`` is not made of real numbers (strings, objects, complex, booleans).
+        If ``x`` is not made of real numbers (strings, objects, complex, booleans), or is
+        an ndarray subclass whose values are not its plain data.
     ValueError
-        If an element is NaN or infinite.
+        If an element is NaN or infinite, or ``x`` is a masked array with masked entries
+        (NumPy would read through the mask).
     """
     if type(x) is np.ndarray:
         a = x
+    elif isinstance(x, np.ndarray):
+        a = _plain_data(x, name)
     else:
         try:
             a = np.asarray(x)
@@ -141,8 +178,12 @@ def finite_scalar(value: float, name: str) -> float:
     return v
 
 
-def three(args: tuple[object, ...], names: tuple[str, str, str]) -> tuple[FloatArray, ...]:
-    """Three angles given as ``f(a, b, c)`` or ``f(angles)``, as three broadcast arrays.
+def three(
+    args: tuple[object, ...], names: tuple[str, str, str], what: str = "angles"
+) -> tuple[FloatArray, ...]:
+    """Three numbers given as ``f(a, b, c)`` or ``f(angles)``, as three broadcast arrays.
+
+    ``what`` names the three in messages ("angles", "coordinates").
 
     Raises
     ------
@@ -167,7 +208,7 @@ def three(args: tuple[object, ...], names: tuple[str, str, str]) -> tuple[FloatA
         dtype = np.result_type(*arrays)
         return tuple(x.astype(dtype, copy=False) for x in b)
     raise TypeError(
-        f"expected three angles ({', '.join(names)}) or one (..., 3) array, "
+        f"{', '.join(names)}: expected three {what} ({', '.join(names)}) or one (..., 3) array, "
         f"got {len(args)} positional arguments"
     )
 

@@ -24,7 +24,8 @@ import numpy as np
 
 from ._checks import FloatArray, _shape_str, describe
 from .core.random import batch_shape
-from .core.rotations import default_atol, rotation_error
+from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
+from .core.rotations import close_atol
 
 _B = TypeVar("_B", bound="Batched")
 
@@ -70,27 +71,6 @@ def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
         return (), ""
     i = tuple(int(k) for k in np.argwhere(b)[0])
     return i, f" (at batch index {i})"
-
-
-def check_rotations(
-    R: FloatArray, name: str, atol: float | None, what: str = "a rotation matrix"
-) -> None:
-    """Raise ``ValueError``, saying by how much, unless every R is a rotation (``isrot``)."""
-    tol = default_atol(R, atol)
-    if R.ndim == 2:
-        e1, d1 = rotation_error(R)
-        if e1 <= tol and d1 > 0.0:
-            return
-    err, det = (np.asarray(x) for x in rotation_error(R))
-    bad = ~((err <= tol) & (det > 0.0))
-    if np.any(bad):
-        i, where = first_bad(bad)
-        d = float(det[i])
-        kind = " (a reflection, not a rotation)" if d < 0.0 and err[i] <= tol else ""
-        raise ValueError(
-            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0), "
-            f"got max |RᵀR - I| = {float(err[i]):.3g} and det R = {d:.6g}{kind}{where}"
-        )
 
 
 class Batched:
@@ -282,7 +262,7 @@ class Batched:
         (True, False)
         """
         a, b = self._pair(other, "isclose")
-        tol = default_atol(a, atol)
+        tol = close_atol(a, atol)
         err = np.abs(a - b).max(axis=self._axes())
         if self._double_cover:
             err = np.minimum(err, np.abs(a + b).max(axis=self._axes()))

@@ -289,7 +289,7 @@ class Rotations(Batched):
         >>> UnitQuaternion.Eul(0.1, -0.2, 0.3).eul()  # (-π + 0.1, 0.2, -π + 0.3)
         array([-3.04159265,  0.2       , -2.84159265])
         """
-        return tr2eul(self._rotation(), flip, unit)
+        return tr2eul(self._rotation(), flip, unit, check=False)
 
     def rpy(self, order: str = "xyz", unit: str = "rad") -> FloatArray:
         """Roll, pitch, yaw of the rotation (:func:`~posekit.tr2rpy`).
@@ -309,7 +309,7 @@ class Rotations(Batched):
         >>> SO3.RPY(0.1, 0.2, 0.3, order="zyx").rpy(order="zyx")
         array([0.1, 0.2, 0.3])
         """
-        return tr2rpy(self._rotation(), order, unit)
+        return tr2rpy(self._rotation(), order, unit, check=False)
 
     def euler(self, seq: str, unit: str = "rad") -> FloatArray:
         """Angles of the rotation in any Euler/Cardan sequence (:func:`~posekit.tr2euler`).
@@ -330,7 +330,7 @@ class Rotations(Batched):
         >>> SE3.Euler("zxy", 0.1, 0.2, 0.3).euler("zxy")
         array([0.1, 0.2, 0.3])
         """
-        return tr2euler(self._rotation(), seq, unit)
+        return tr2euler(self._rotation(), seq, unit, check=False)
 
     def angvec(self, unit: str = "rad") -> tuple[Any, FloatArray]:
         """Angle ``θ ∈ [0, π]`` and unit axis of the rotation (:func:`~posekit.tr2angvec`).
@@ -351,4 +351,4 @@ class Rotations(Batched):
         >>> float(theta), v
         (0.5, array([0., 1., 0.]))
         """
-        return tr2angvec(self._rotation(), unit)
+        return tr2angvec(self._rotation(), unit, check=False)

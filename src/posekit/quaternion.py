@@ -25,7 +25,6 @@ import numpy as np
 from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe, finite_scalar
 from ._pose import (
     Batched,
-    check_rotations,
     first_bad,
     owned_copy,
     scipy_rotation,
@@ -283,9 +282,7 @@ def _unit_data(x: object, check: bool, atol: float | None) -> FloatArray:
         )
     a = as_real(x, "q", finite=check)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        if check:
-            check_rotations(a, "R", atol)
-        return r2q(a)
+        return r2q(a, check=check, atol=atol)
     if a.ndim < 1 or a.shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
@@ -358,7 +355,7 @@ class UnitQuaternion(_QuaternionBase, Rotations):
 
     @classmethod
     def _from_rotation(cls, R: FloatArray) -> UnitQuaternion:
-        return cls._wrap(r2q(R))
+        return cls._wrap(r2q(R, check=False))
 
     def _rotation(self) -> FloatArray:
         return q2r(self._data)

@@ -333,7 +333,7 @@ class SE3(MatrixPose):
         >>> SE3.Rx(0.3).UnitQuaternion() == UnitQuaternion.Rx(0.3)
         True
         """
-        return UnitQuaternion._wrap(r2q(self._data))
+        return UnitQuaternion._wrap(r2q(self._data, check=False))
 
     # -- layouts and interop --------------------------------------------------------------
 
@@ -352,7 +352,7 @@ class SE3(MatrixPose):
         >>> t, q
         (array([1., 2., 3.]), array([1., 0., 0., 0.]))
         """
-        return transl(self._data), r2q(self._data)
+        return transl(self._data), r2q(self._data, check=False)
 
     @classmethod
     def from_tq(cls, t: object, q: object, *, check: bool = True, atol: float | None = None) -> SE3:

@@ -257,7 +257,7 @@ class MatrixPose(Rotations):
         >>> SE3.Trans(1, 2, 3).log(twist=True)
         array([1., 2., 3., 0., 0., 0.])
         """
-        return trlog(self._data, twist)
+        return trlog(self._data, twist, check=False)
 
     def interp(self: _M, other: object, s: object = None) -> _M:
         """Interpolate along the geodesic: rotation by slerp, translation linearly.
@@ -542,7 +542,7 @@ class SO3(MatrixPose):
         >>> print(SO3.Rz(90, unit="deg").UnitQuaternion())
         0.7071 << 0, 0, 0.7071 >>
         """
-        return UnitQuaternion._wrap(r2q(self._data))
+        return UnitQuaternion._wrap(r2q(self._data, check=False))
 
     def to_scipy(self) -> Any:
         """A ``scipy.spatial.transform.Rotation`` of the same batch shape (imports scipy).
@@ -562,7 +562,7 @@ class SO3(MatrixPose):
         True
         """
         Rotation = scipy_rotation()
-        return Rotation.from_quat(q2xyzw(r2q(self._data)))
+        return Rotation.from_quat(q2xyzw(r2q(self._data, check=False)))
 
     @classmethod
     def from_scipy(cls, rotation: Any) -> SO3:

@@ -134,7 +134,7 @@ class Twist3(Batched):
         elif isinstance(S, Twist3):
             data = S.A
         elif isinstance(S, SE3):
-            data = trlog(S.A, twist=True)
+            data = trlog(S.A, twist=True, check=False)
         elif isinstance(S, Batched):
             raise TypeError(
                 f"S: expected an array of shape (..., 6) or (..., 4, 4), a Twist3 or an SE3, "

@@ -24,7 +24,7 @@ import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, raise_where, unit_factor
 from ._ops import blockwise, scaled, single_entries, single_vector, stack_last
-from .euler import matrix_out
+from .euler import fast_ok, matrix_out
 from .quaternions import _shepperd_single, shepperd
 
 __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
@@ -52,7 +52,7 @@ def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
 
 
 def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
-    f = 1.0 if unit == "rad" else unit_factor(unit)
+    f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     e = single_vector(v, 3) if type(theta) in FAST_SCALARS else None
     if e is not None:
         try:
@@ -141,7 +141,9 @@ def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, True)
 
 
-def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
+def tr2angvec(
+    R: object, unit: str = "rad", *, check: bool = True, atol: float | None = None
+) -> tuple[Any, FloatArray]:
     """Angle and unit axis ``(θ, n)`` of a rotation, ``R = angvec2r(θ, n)``.
 
     ``θ ∈ [0, π]``; the identity gives ``(0, [0, 0, 0])``; at θ = π the axis sign is
@@ -152,11 +154,20 @@ def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     R : array_like, shape (..., 3, 3) or (..., 4, 4)
     unit : {"rad", "deg"}
         Unit of the returned angle.
+    check : bool
+        Refuse matrices that are not rotations (``False`` skips the test, for speed).
+    atol : float, optional
+        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     theta : float or ndarray, shape (...)
     n : ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not a rotation (``check=True``).
 
     Examples
     --------
@@ -166,19 +177,19 @@ def tr2angvec(R: object, unit: str = "rad") -> tuple[Any, FloatArray]:
     (0.5, array([0., 1., 0.]))
     """
     r = single_entries(R)
-    if r is not None and unit == "rad":
+    if type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
         w, x, y, z = _shepperd_single(r)
         n2 = x * x + y * y + z * z
         if n2 >= 1e-280:
             n = math.sqrt(n2)
             return np.float64(2.0 * math.atan2(n, w)), np.array((x / n, y / n, z / n))
-    return _tr2angvec(R, unit)
+    return _tr2angvec(R, unit, check, atol)
 
 
-@blockwise((2, None))
-def _tr2angvec(R: object, unit: str) -> tuple[Any, FloatArray]:
-    f = 1.0 if unit == "rad" else unit_factor(unit)
-    q, batch, dtype = shepperd(R)
+@blockwise((2, None, None, None))
+def _tr2angvec(R: object, unit: str, check: object, atol: object) -> tuple[Any, FloatArray]:
+    f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
+    q, batch, dtype = shepperd(R, "R", check, atol)
     (x, y, z), n2, m = scaled(q[1:], batch)
     if batch is None:
         n = math.sqrt(n2)

@@ -27,11 +27,20 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 
-from .._checks import FAST_SCALARS, FloatArray, as_rotation_part, choice, three, unit_factor
+from .._checks import (
+    FAST_SCALARS,
+    FloatArray,
+    as_real,
+    as_rotation_part,
+    boolean,
+    choice,
+    three,
+    unit_factor,
+)
 from ._ops import (
     F64,
     PI,
@@ -44,7 +53,7 @@ from ._ops import (
     single_entries,
     stack_last,
 )
-from .rotations import hom_entries
+from .rotations import check_entries, default_atol, hom_entries, single_rotation_ok
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
 
@@ -186,7 +195,7 @@ def angles_in(
 
     Single angles come back as Python floats (batch None) for the fast path.
     """
-    f = 1.0 if unit == "rad" else unit_factor(unit)
+    f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     if len(args) == 3:
         a, b, c = args
         fast = type(a) in FAST_SCALARS and type(b) in FAST_SCALARS and type(c) in FAST_SCALARS
@@ -221,13 +230,52 @@ def angles_out(
     return stack_last((a, b, c), batch, dtype)
 
 
-def rotation_in(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
-    """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype."""
+_WHAT = {3: "a rotation matrix", 4: "a rigid transform with a rotation part"}
+
+
+def rotation_in(
+    R: object, name: str = "R", check: object = True, atol: object = None
+) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
+    """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype.
+
+    With ``check`` (validated as a bool) the entries must be those of rotations to within
+    ``atol`` (:func:`~posekit.core.rotations.check_entries`, computed from the entries
+    read here, so on a blocked batch inside the same block); a ``ValueError`` names
+    ``name`` and the batch index otherwise.
+    """
+    checked = boolean(check, "check")
     r = single_entries(R)
     if r is not None:
-        return r, None, np.float64, ScalarOps
-    a = as_rotation_part(R, name)
-    return entries(a), a.shape[:-2], a.dtype, ArrayOps
+        tol = default_atol(R, atol)  # type: ignore[arg-type]
+        if not checked or single_rotation_ok(r, tol):
+            return r, None, np.float64, ScalarOps
+    full = as_real(R, name)
+    a = as_rotation_part(full, name)
+    e = entries(a)
+    tol = default_atol(a, atol)
+    if checked:
+        check_entries(e, tol, name, _WHAT[full.shape[-1]])
+    return e, a.shape[:-2], a.dtype, ArrayOps
+
+
+def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[list[float]]:
+    """Whether a fast path may read the single matrix's entries ``r``: they are there, and
+    ``check`` is False or they make a rotation to within ``atol`` (float64 default 1e-6).
+
+    Anything else (a failed check, a ``check`` that is not a bool, a bad ``atol``) is left
+    to the validated path, which says what is wrong.
+    """
+    if r is None:
+        return False
+    if atol is None:
+        tol = 1e-6
+    elif type(atol) is float and 0.0 <= atol < math.inf:
+        tol = atol
+    else:
+        return False
+    if check is True:
+        return single_rotation_ok(r, tol)
+    return check is False
 
 
 _LOCK_TOL: dict[Any, float] = {}
@@ -301,7 +349,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     >>> bool(np.allclose(R, pk.rotz(0.1) @ pk.roty(0.2) @ pk.rotz(0.3), atol=1e-15))
     True
     """
-    if unit == "rad" and three_floats(angles):
+    if type(unit) is str and unit == "rad" and three_floats(angles):
         return _single_matrix(_zyz_entries, *angles)
     return _eul(angles, unit, False)
 
@@ -328,7 +376,14 @@ def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, True)
 
 
-def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
+def tr2eul(
+    R: object,
+    flip: bool = False,
+    unit: str = "rad",
+    *,
+    check: bool = True,
+    atol: float | None = None,
+) -> FloatArray:
     """ZYZ Euler angles ``(φ, θ, ψ)`` of a rotation, ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
     Returns ``θ ∈ [0, π]``, or with ``flip=True`` the other solution ``θ ∈ [-π, 0]``;
@@ -341,10 +396,20 @@ def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     flip : bool
         Return the solution with ``θ ≤ 0``.
     unit : {"rad", "deg"}
+    check : bool
+        Refuse matrices that are not rotations (``False`` skips the test, for speed).
+    atol : float, optional
+        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not a rotation (``check=True``): a reflection, or
+        ``|RᵀR - I| > atol``.
 
     Examples
     --------
@@ -355,14 +420,15 @@ def tr2eul(R: object, flip: bool = False, unit: str = "rad") -> FloatArray:
     array([-3.04159265,  0.2       , -2.84159265])
     """
     r = single_entries(R)
-    if r is not None and not flip and unit == "rad":
+    if flip is False and type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
         return np.array(_zyz_angles(r, False, _TOL64, ScalarOps))
-    return _tr2eul(R, flip, unit)
+    return _tr2eul(R, boolean(flip, "flip"), unit, check, atol)
 
 
-@blockwise((2, None, None))
-def _tr2eul(R: object, flip: bool, unit: str) -> FloatArray:
-    r, batch, dtype, xp = rotation_in(R)
+@blockwise((2, None, None, None, None))
+def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> FloatArray:
+    unit_factor(unit)
+    r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     tol = lock_tol(dtype)
     a, b, c = _zyz_angles(r, False, tol, xp)
     if flip:
@@ -437,7 +503,9 @@ def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
 
 
 @blockwise((2, None))
-def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
+def tr2euler(
+    R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: float | None = None
+) -> FloatArray:
     """Angles ``(a, b, c)`` of a rotation in any Euler/Cardan sequence (scipy's rule).
 
     The inverse of :func:`euler2r`. Outer angles in ``(-π, π]``; the middle one in
@@ -450,10 +518,19 @@ def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
     seq : str
         Three axis letters, e.g. ``"ZYX"``, ``"XYZ"``, ``"zxz"``.
     unit : {"rad", "deg"}
+    check : bool
+        Refuse matrices that are not rotations (``False`` skips the test, for speed).
+    atol : float, optional
+        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        For a bad ``seq``, or a matrix that is not a rotation (``check=True``).
 
     Examples
     --------
@@ -462,7 +539,8 @@ def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
     array([0.1, 0.2, 0.3])
     """
     p, reverse = checked_plan(seq)
-    r, batch, dtype, xp = rotation_in(R)
+    unit_factor(unit)
+    r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     a, b, c = p.extract(r, reverse, lock_tol(dtype), xp)
     if reverse:
         a, c = c, a
@@ -471,6 +549,6 @@ def tr2euler(R: object, seq: str, unit: str = "rad") -> FloatArray:
 
 def order_choice(order: object) -> bool:
     """Validate a roll-pitch-yaw ``order``: True for ``"xyz"``, False for ``"zyx"``."""
-    if order == "xyz":
+    if type(order) is str and order == "xyz":
         return True
     return choice(order, "order", ("xyz", "zyx")) == "xyz"

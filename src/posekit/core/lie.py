@@ -48,7 +48,7 @@ from ._ops import (
 from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import shepperd
-from .rotations import hom_entries, skew, skewa
+from .rotations import check_bottom_rows, default_atol, hom_entries, skew, skewa
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 
@@ -206,7 +206,9 @@ def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
 
 
 @blockwise((2,))
-def trlog(T: object, twist: bool = False) -> FloatArray:
+def trlog(
+    T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
+) -> FloatArray:
     """Logarithm of SO(3) or SE(3): the inverse of :func:`trexp`.
 
     For a rotation: ``[ω]x`` with ``|ω| = θ ∈ [0, π]`` (or ω with ``twist=True``). For a
@@ -218,10 +220,21 @@ def trlog(T: object, twist: bool = False) -> FloatArray:
     T : array_like, shape (..., 3, 3) or (..., 4, 4)
     twist : bool
         Return the vector form, ``(..., 3)`` or ``(..., 6)``, instead of the matrix.
+    check : bool
+        Refuse matrices that are not rotations or rigid transforms (rotation part as
+        :func:`isrot`, bottom row ``(0, 0, 0, 1)`` as :func:`ishom`); ``False`` skips the
+        test, for speed.
+    atol : float, optional
+        Tolerance of the test; default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     ndarray, shape (..., 3, 3), (..., 4, 4), (..., 3) or (..., 6)
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not a rotation or a rigid transform (``check=True``).
 
     Examples
     --------
@@ -231,11 +244,13 @@ def trlog(T: object, twist: bool = False) -> FloatArray:
     >>> pk.trlog(pk.transl(1, 2, 3), twist=True)
     array([1., 2., 3., 0., 0., 0.])
     """
-    q, batch, dtype = shepperd(T, "T")
+    q, batch, dtype = shepperd(T, "T", check, atol)
     xp = ScalarOps if batch is None else ArrayOps
     w, theta = _so3_log(q, xp)
-    a: Any = np.asarray(T)  # validated by shepperd
+    a: Any = T if batch is None else as_real(T, "T")  # validated by shepperd
     if a.shape[-1] == 4:
+        if check:
+            check_bottom_rows(a, default_atol(a, atol), "T")
         t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
         v = _vmul(w, t, -0.5, _d(theta, xp))
         xi = stack_last((*v, *w), batch, dtype)

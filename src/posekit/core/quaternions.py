@@ -26,7 +26,7 @@ import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
 from ._ops import assemble, blockwise, scaled, single_entries, single_vector, stack_last
-from .euler import rotation_in
+from .euler import fast_ok, rotation_in
 from .rotations import hom_entries
 
 __all__ = [
@@ -205,22 +205,32 @@ def _shepperd_batch(r: Any, batch: tuple[int, ...], dtype: Any) -> FloatArray:
     return q
 
 
-def r2q(R: object) -> FloatArray:
+def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArray:
     """Unit quaternion ``[s, x, y, z]`` of a rotation, with ``s >= 0`` (Shepperd's method).
 
     Column i of ``K = 4 q qᵀ`` (built from sums and differences of the entries of R) is
     ``4 qᵢ q``; the column with the largest diagonal entry is normalised. This never divides
     by a small number, so the result is exact to rounding at every rotation, 180 degrees
-    included. A matrix that is orthonormal only approximately gets a unit quaternion all the
-    same.
+    included. A matrix orthonormal to within ``atol`` gets a unit quaternion all the same;
+    one that is not a rotation is refused.
 
     Parameters
     ----------
     R : array_like, shape (..., 3, 3) or (..., 4, 4)
+    check : bool
+        Refuse matrices that are not rotations (``False`` skips the test, for speed).
+    atol : float, optional
+        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not a rotation (``check=True``): a reflection such as
+        ``diag(1, 1, -1)``, or ``|RᵀR - I| > atol``.
 
     Examples
     --------
@@ -229,23 +239,26 @@ def r2q(R: object) -> FloatArray:
     array([0.70710678, 0.        , 0.        , 0.70710678])
     """
     r = single_entries(R)
-    if r is not None:
+    if fast_ok(r, check, atol):
         return np.array(_shepperd_single(r))
-    return _r2q(R)
+    return _r2q(R, check, atol)
 
 
-@blockwise((2,))
-def _r2q(R: object) -> FloatArray:
-    r, batch, dtype, _ = rotation_in(R)
+@blockwise((2, None, None))
+def _r2q(R: object, check: object, atol: object) -> FloatArray:
+    r, batch, dtype, _ = rotation_in(R, "R", check, atol)
     return _shepperd_batch(r, batch or (), dtype)
 
 
-def shepperd(R: object, name: str = "R") -> tuple[Any, tuple[int, ...] | None, Any]:
-    """Quaternion components of ``R`` as floats (single) or arrays (batch), batch, dtype."""
+def shepperd(
+    R: object, name: str = "R", check: object = True, atol: object = None
+) -> tuple[Any, tuple[int, ...] | None, Any]:
+    """Quaternion components of ``R`` as floats (single) or arrays (batch), batch, dtype;
+    ``check`` and ``atol`` as for :func:`r2q`."""
     r = single_entries(R)
-    if r is not None:
+    if fast_ok(r, check, atol):
         return _shepperd_single(r), None, np.float64
-    r, batch, dtype, _ = rotation_in(R, name)
+    r, batch, dtype, _ = rotation_in(R, name, check, atol)
     q = _shepperd_batch(r, batch or (), dtype)
     return [q[..., k] for k in range(4)], batch, dtype
 

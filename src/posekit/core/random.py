@@ -13,6 +13,7 @@ rng
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -47,6 +48,9 @@ def batch_shape(shape: object) -> tuple[int, ...]:
     out = tuple(int(d) for d in dims)
     if any(d < 0 for d in out):
         raise ValueError(f"shape: expected non-negative ints, got {shape!r}")
+    limit = np.iinfo(np.intp).max
+    if any(d > limit for d in out) or math.prod(out) > limit:
+        raise ValueError(f"shape: expected at most {limit} poses in all, got {shape!r}")
     return out
 
 

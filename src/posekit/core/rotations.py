@@ -54,7 +54,7 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     """Rotation about a coordinate axis, 3x3 or (``hom``) 4x4, over a batch of angles."""
     if type(theta) not in FAST_SCALARS:
         return _elementary_batch(axis, theta, unit, hom)
-    f = 1.0 if unit == "rad" else unit_factor(unit)
+    f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     try:
         t = float(theta) * f  # type: ignore[arg-type]
     except OverflowError:
@@ -263,14 +263,51 @@ def vexa(X: object) -> FloatArray:
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
 
-def default_atol(a: FloatArray, atol: float | None) -> float:
-    """The tolerance for validity checks: ``atol``, else 1e-10 (float64) or 1e-5 (float32)."""
+#: Validity tolerances (``|RᵀR - I|`` elementwise, unit norms, bottom rows) by dtype:
+#: data read from files and six-digit printouts pass, what is not a rotation does not.
+_VALID_ATOL = {np.dtype(np.float64): 1e-6, np.dtype(np.float32): 1e-4}
+#: Comparison tolerances (``isclose``) by dtype.
+_CLOSE_ATOL = {np.dtype(np.float64): 1e-10, np.dtype(np.float32): 1e-5}
+
+
+def atol_value(atol: object) -> float | None:
+    """Validate the option ``atol``: None, or a finite non-negative real number, as a float.
+
+    Raises
+    ------
+    TypeError
+        For anything but a real number (a string, an array, a bool).
+    ValueError
+        For a negative, NaN, infinite or out-of-float-range number.
+    """
     if atol is None:
-        return 1e-5 if a.dtype == np.float32 else 1e-10
-    atol = float(atol)
-    if not atol >= 0.0:
-        raise ValueError(f"atol: expected a non-negative number, got {atol}")
-    return atol
+        return None
+    if isinstance(atol, bool) or not isinstance(atol, (int, float, np.integer, np.floating)):
+        raise TypeError(f"atol: expected a non-negative number or None, got {atol!r}")
+    try:
+        v = float(atol)
+    except OverflowError:
+        v = math.inf
+    if not 0.0 <= v < math.inf:
+        what = "an integer too large for a float" if isinstance(atol, int) else repr(atol)
+        raise ValueError(f"atol: expected a non-negative number (finite), got {what}")
+    return v
+
+
+def default_atol(a: FloatArray, atol: object) -> float:
+    """The validity tolerance: ``atol``, else 1e-6 (float64) or 1e-4 (float32).
+
+    Used by every validity test (classes, readers, predicates); see :func:`close_atol` for
+    comparisons.
+    """
+    v = atol_value(atol)
+    return _VALID_ATOL.get(a.dtype, 1e-6) if v is None else v
+
+
+def close_atol(a: FloatArray, atol: object) -> float:
+    """The comparison tolerance (``isclose``): ``atol``, else 1e-10 (float64) or 1e-5 (float32)."""
+    v = atol_value(atol)
+    return _CLOSE_ATOL.get(a.dtype, 1e-10) if v is None else v
 
 
 def _gram_det(r: Any, xp_max: Any, xp_abs: Any) -> tuple[Any, Any]:
@@ -312,31 +349,134 @@ def rotation_error(R: object, name: str = "R") -> tuple[Any, Any]:
         return _gram_det(entries(a), np.maximum, np.abs)
 
 
+def single_rotation_ok(r: list[float], tol: float) -> bool:
+    """Whether the nine entries of one matrix make a rotation: a handful of float operations
+    that short-circuit at the first failed test (the fast paths' check)."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    return (
+        -tol <= r11 * r11 + r21 * r21 + r31 * r31 - 1.0 <= tol
+        and -tol <= r12 * r12 + r22 * r22 + r32 * r32 - 1.0 <= tol
+        and -tol <= r13 * r13 + r23 * r23 + r33 * r33 - 1.0 <= tol
+        and -tol <= r11 * r12 + r21 * r22 + r31 * r32 <= tol
+        and -tol <= r11 * r13 + r21 * r23 + r31 * r33 <= tol
+        and -tol <= r12 * r13 + r22 * r23 + r32 * r33 <= tol
+        and r11 * (r22 * r33 - r23 * r32)
+        - r12 * (r21 * r33 - r23 * r31)
+        + r13 * (r21 * r32 - r22 * r31)
+        > 0.0
+    )
+
+
+def _first_index(bad: Any) -> tuple[int, ...]:
+    b = np.asarray(bad)
+    return () if b.ndim == 0 else tuple(int(i) for i in np.argwhere(b)[0])
+
+
+def raise_not_rotations(
+    err: Any, det: Any, tol: float, name: str, what: str = "a rotation matrix"
+) -> None:
+    """Raise ``ValueError`` unless every ``err <= tol`` and ``det > 0``, saying by how much.
+
+    ``err`` and ``det`` are :func:`rotation_error`'s, floats or arrays of the batch shape;
+    the message names ``name``, the tolerance, the first failing matrix's ``max |RᵀR - I|``
+    and ``det R``, and its batch index.
+    """
+    with np.errstate(invalid="ignore"):
+        bad = ~((err <= tol) & (det > 0.0))
+    if not np.any(bad):
+        return
+    i = _first_index(bad)
+    e, d = float(np.asarray(err)[i]), float(np.asarray(det)[i])
+    kind = " (a reflection, not a rotation)" if d < 0.0 and e <= tol else ""
+    where = f" (at batch index {i})" if i else ""
+    raise ValueError(
+        f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0), "
+        f"got max |RᵀR - I| = {e:.3g} and det R = {d:.6g}{kind}{where}"
+    )
+
+
+def check_rotations(
+    R: FloatArray, name: str, atol: object = None, what: str = "a rotation matrix"
+) -> None:
+    """Raise ``ValueError``, saying by how much, unless every R ``(..., 3, 3)`` is a rotation.
+
+    The one validator of posekit: the classes call it, and the readers (:func:`r2q`,
+    :func:`tr2eul`, ...) run :func:`raise_not_rotations` on the same closed form
+    (:func:`rotation_error`) from the entries they read.
+    """
+    tol = default_atol(R, atol)
+    if R.ndim == 2:
+        e1, d1 = rotation_error(R)
+        if e1 <= tol and d1 > 0.0:
+            return
+    raise_not_rotations(*rotation_error(R, name), tol, name, what)
+
+
+def check_entries(r: Any, tol: float, name: str, what: str = "a rotation matrix") -> None:
+    """:func:`raise_not_rotations` for the nine entries ``r`` (arrays of the batch shape)
+    of a stack of matrices, as the readers hold them."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        err, det = _gram_det(r, np.maximum, np.abs)
+    raise_not_rotations(err, det, tol, name, what)
+
+
+def check_bottom_rows(T: FloatArray, tol: float, name: str) -> None:
+    """Raise ``ValueError`` unless each bottom row of ``T`` ``(..., 4, 4)`` is
+    ``(0, 0, 0, 1)`` to within ``tol`` (as :func:`~posekit.ishom` requires)."""
+    row = T[..., 3, :]
+    dev = np.abs(row - np.array((0.0, 0.0, 0.0, 1.0), dtype=T.dtype)).max(axis=-1)
+    bad = ~(dev <= tol)
+    if np.any(bad):
+        i = _first_index(bad)
+        where = f" (at batch index {i})" if i else ""
+        got = ", ".join(f"{v:.6g}" for v in row[i].tolist())
+        raise ValueError(
+            f"{name}: expected a rigid transform with bottom row (0, 0, 0, 1) (to within "
+            f"{tol:g}), got ({got}){where}"
+        )
+
+
 def isrot(R: object, atol: float | None = None) -> Any:
     """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
+
+    A predicate: it answers False (never raises) for input that is not a stack of 3x3
+    matrices of finite real numbers; only a bad ``atol`` raises.
 
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
     atol : float, optional
-        Absolute tolerance; default 1e-10 for float64 and 1e-5 for float32.
+        Absolute tolerance; default 1e-6 for float64 and 1e-4 for float32.
 
     Returns
     -------
     bool or ndarray of bool, shape (...)
-        False for matrices with NaN or infinite entries.
+        False for matrices with NaN or infinite entries; plain False for input of another
+        shape or not made of real numbers.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a bad ``atol``.
 
     Examples
     --------
     >>> import posekit as pk
     >>> bool(pk.isrot(pk.rotx(0.3))), bool(pk.isrot(2 * pk.rotx(0.3)))
     (True, False)
+    >>> pk.isrot([1, 2, 3]), pk.isrot("R")
+    (False, False)
     """
     if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
-        err, det = rotation_error(R)
-        return bool(err <= default_atol(R, atol) and det > 0.0)
-    a = as_shaped(R, "R", (3, 3), finite=False)
-    tol = default_atol(a, atol)
+        r = R.ravel().tolist()
+        tol = default_atol(R, atol)
+        return single_rotation_ok(r, tol)
+    tol_opt = atol_value(atol)
+    try:
+        a = as_shaped(R, "R", (3, 3), finite=False)
+    except (TypeError, ValueError):
+        return False
+    tol = default_atol(a, tol_opt)
     err, det = rotation_error(a)
     with np.errstate(invalid="ignore"):
         ok = np.asarray((err <= tol) & (det > 0))

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import FloatArray
+from .._checks import FloatArray, unit_factor
 from ._ops import ScalarOps, blockwise, single_entries
 from .euler import (
     _TOL64,
@@ -25,6 +25,7 @@ from .euler import (
     _xyz_entries,
     angles_in,
     angles_out,
+    fast_ok,
     lock_tol,
     matrix_out,
     order_choice,
@@ -69,7 +70,13 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     >>> bool(np.allclose(R, pk.rotz(0.3) @ pk.roty(0.2) @ pk.rotx(0.1), atol=1e-15))
     True
     """
-    if order == "xyz" and unit == "rad" and three_floats(angles):
+    if (
+        type(order) is str
+        and order == "xyz"
+        and type(unit) is str
+        and unit == "rad"
+        and three_floats(angles)
+    ):
         return _single_matrix(_xyz_entries, *angles)
     return _rpy(angles, order, unit, False)
 
@@ -97,7 +104,14 @@ def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray
     return _rpy(angles, order, unit, True)
 
 
-def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
+def tr2rpy(
+    R: object,
+    order: str = "xyz",
+    unit: str = "rad",
+    *,
+    check: bool = True,
+    atol: float | None = None,
+) -> FloatArray:
     """Roll, pitch and yaw ``(r, p, y)`` of a rotation, the inverse of :func:`rpy2r`.
 
     Pitch in ``[-π/2, π/2]``, roll and yaw in ``(-π, π]``. At gimbal lock
@@ -109,10 +123,20 @@ def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     R : array_like, shape (..., 3, 3) or (..., 4, 4)
     order : {"xyz", "zyx"}
     unit : {"rad", "deg"}
+    check : bool
+        Refuse matrices that are not rotations (``False`` skips the test, for speed).
+    atol : float, optional
+        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        For a bad ``order`` or ``unit``, or a matrix that is not a rotation
+        (``check=True``).
 
     Examples
     --------
@@ -123,16 +147,17 @@ def tr2rpy(R: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     array([0.1, 0.2, 0.3])
     """
     xyz = order_choice(order)
-    if xyz and unit == "rad":
+    if xyz and type(unit) is str and unit == "rad":
         r = single_entries(R)
-        if r is not None:
+        if fast_ok(r, check, atol):
             return np.array(_xyz_angles(r, False, _TOL64, ScalarOps))
-    return _tr2rpy(R, xyz, unit)
+    return _tr2rpy(R, xyz, unit, check, atol)
 
 
-@blockwise((2, None, None))
-def _tr2rpy(R: object, xyz: bool, unit: str) -> FloatArray:
-    r, batch, dtype, xp = rotation_in(R)
+@blockwise((2, None, None, None, None))
+def _tr2rpy(R: object, xyz: bool, unit: str, check: object, atol: object) -> FloatArray:
+    unit_factor(unit)
+    r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     tol = lock_tol(dtype)
     if xyz:
         roll, pitch, yaw = XYZ.extract(r, False, tol, xp)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
 from ._ops import assemble, blockwise, single_vector
-from .rotations import default_atol, elementary, hom_entries, isrot
+from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
 
 __all__ = [
     "homtrans",
@@ -139,7 +139,7 @@ def transl(*args: object) -> FloatArray:
         a = as_shaped(a, "t", (3,), alt="(..., 4, 4)")
         t = (a[..., 0], a[..., 1], a[..., 2])
         return assemble(hom_entries(_EYE3, t), a.shape[:-1], 4, a.dtype)
-    x, y, z = three(args, ("x", "y", "z"))
+    x, y, z = three(args, ("x", "y", "z"), "coordinates")
     return assemble(hom_entries(_EYE3, (x, y, z)), x.shape, 4, x.dtype)
 
 
@@ -342,27 +342,40 @@ def homtrans(T: object, points: object) -> FloatArray:
 def ishom(T: object, atol: float | None = None) -> Any:
     """Whether matrices are rigid transforms: a valid rotation part and bottom row (0, 0, 0, 1).
 
+    A predicate: it answers False (never raises) for input that is not a stack of 4x4
+    matrices of real numbers; only a bad ``atol`` raises.
+
     Parameters
     ----------
     T : array_like, shape (..., 4, 4)
     atol : float, optional
-        Absolute tolerance on ``|RᵀR - I|`` and on the bottom row; default 1e-10 (float64)
-        or 1e-5 (float32).
+        Absolute tolerance on ``|RᵀR - I|`` and on the bottom row; default 1e-6 (float64)
+        or 1e-4 (float32).
 
     Returns
     -------
     bool or ndarray of bool, shape (...)
-        False for matrices with NaN or infinite entries.
+        False for matrices with NaN or infinite entries; plain False for input of another
+        shape or not made of real numbers.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a bad ``atol``.
 
     Examples
     --------
     >>> import posekit as pk
     >>> T = pk.transl(1, 2, 3)
-    >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T))
-    (True, False)
+    >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T)), pk.ishom(pk.rotx(0.3))
+    (True, False, False)
     """
-    a = as_shaped(T, "T", (4, 4), finite=False)
-    tol = default_atol(a, atol)
+    tol_opt = atol_value(atol)
+    try:
+        a = as_shaped(T, "T", (4, 4), finite=False)
+    except (TypeError, ValueError):
+        return False
+    tol = default_atol(a, tol_opt)
     last = np.abs(a[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], dtype=a.dtype)).max(axis=-1)
     with np.errstate(invalid="ignore"):
         ok = (
