@@ -195,7 +195,7 @@ def test_unit_quaternion_str() -> None:
     [
         (([0, 0, 0, 0],), {}, ValueError, "q: expected a unit quaternion, got a zero one"),
         (([1, 1, 0, 0],), {}, ValueError, r"\|q\| = 1\.41421; normalise explicitly"),
-        (([1 + 1e-5, 0, 0, 0],), {}, ValueError, r"\| \|q\| - 1 \| <= 1e-06"),
+        (([1 + 1e-5, 0, 0, 0],), {}, ValueError, r"\| \|q\| - 1 \| <= 2e-06"),
         (
             ([1, 0, 0],),
             {},

@@ -225,10 +225,10 @@ def test_inputs_are_converted_like_the_core() -> None:
 
 
 def test_atol() -> None:
-    M = pk.rotx(0.3) + 1e-6
-    with pytest.raises(ValueError, match=r"max \|RᵀR - I\| = 2\.\d*e-06"):
+    M = pk.rotx(0.3) + 1e-5
+    with pytest.raises(ValueError, match=r"max \|RᵀR - I\| = 2\.\d*e-05"):
         SO3(M)
-    assert SO3(M, atol=1e-5).isclose(SO3.Rx(0.3), atol=1e-5)
+    assert SO3(M, atol=1e-4).isclose(SO3.Rx(0.3), atol=1e-4)
 
 
 def test_isclose_and_equality() -> None:

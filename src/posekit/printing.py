@@ -8,10 +8,11 @@ from typing import Protocol, overload
 
 import numpy as np
 
-from ._checks import as_real, choice, unit_factor
+from ._checks import as_real, boolean, choice, unit_factor
 from .core.angvec import tr2angvec
 from .core.euler import tr2eul
 from .core.quaternions import r2q
+from .core.rotations import check_bottom_rows, check_rotations, default_atol
 from .core.rpy import tr2rpy
 
 __all__ = ["trprint"]
@@ -57,16 +58,16 @@ def _orientations(R: np.ndarray, orient: str, unit: str, fmt: str) -> list[str]:
     """The orientation text of each of a stack of rotations ``(N, 3, 3)``."""
     u = "deg" if unit == "deg" else "rad"
     if orient == "quat":
-        return [f"quat = ({_fmt(q, fmt)})" for q in r2q(R)]
+        return [f"quat = ({_fmt(q, fmt)})" for q in r2q(R, check=False)]
     if orient == "angvec":
-        theta, n = tr2angvec(R, unit=unit)
+        theta, n = tr2angvec(R, unit=unit, check=False)
         return [
             f"angvec = ({_fmt([t], fmt)} {u} | {_fmt(v, fmt)})"
             for t, v in zip(theta, n, strict=True)
         ]
     if orient == "eul":
-        return [f"eul = ({_fmt(x, fmt)}) {u}" for x in tr2eul(R, unit=unit)]
-    angles = tr2rpy(R, order=orient[4:], unit=unit)
+        return [f"eul = ({_fmt(x, fmt)}) {u}" for x in tr2eul(R, unit=unit, check=False)]
+    angles = tr2rpy(R, order=orient[4:], unit=unit, check=False)
     return [f"{orient} = ({_fmt(x, fmt)}) {u}" for x in angles]
 
 
@@ -79,6 +80,8 @@ def trprint(
     label: str = ...,
     *,
     file: None,
+    check: bool = ...,
+    atol: float | None = ...,
 ) -> str: ...
 
 
@@ -90,6 +93,9 @@ def trprint(
     fmt: str = ...,
     label: str = ...,
     file: SupportsWrite | _Stdout = ...,
+    *,
+    check: bool = ...,
+    atol: float | None = ...,
 ) -> None: ...
 
 
@@ -100,6 +106,9 @@ def trprint(
     fmt: str = "{:.4g}",
     label: str = "",
     file: SupportsWrite | _Stdout | None = STDOUT,
+    *,
+    check: bool = True,
+    atol: float | None = None,
 ) -> str | None:
     """Print a one-line human-readable form of each pose, ``t = (1, 2, 3); rpy/xyz = (...)``.
 
@@ -123,6 +132,11 @@ def trprint(
         Written before each line as ``label: ``; empty for none.
     file : file-like or None
         Where to print (anything with ``write``); ``None`` returns the text instead.
+    check : bool
+        Refuse matrices that are not rotations or rigid transforms (as :func:`isrot` and
+        :func:`ishom`); ``False`` skips the test.
+    atol : float, optional
+        Tolerance of the test; default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
@@ -132,8 +146,8 @@ def trprint(
     Raises
     ------
     ValueError
-        For an unknown ``orient`` or ``unit``, a ``fmt`` that does not format a number, or
-        ``T`` of another shape.
+        For an unknown ``orient`` or ``unit``, a ``fmt`` that does not format a number,
+        ``T`` of another shape, or (``check=True``) not a rotation or rigid transform.
     TypeError
         For a ``label`` that is not a string or a ``file`` without ``write``.
 
@@ -162,6 +176,12 @@ def trprint(
     a = as_real(T, "T")
     if a.ndim < 2 or a.shape[-2:] not in ((3, 3), (4, 4)):
         raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
+    tol = default_atol(a, atol)
+    if boolean(check, "check"):
+        what = "a rigid transform with a rotation part" if a.shape[-1] == 4 else None
+        check_rotations(a[..., :3, :3], "T", tol, what or "a rotation matrix")
+        if what:
+            check_bottom_rows(a, tol, "T")
     flat = a.reshape(-1, *a.shape[-2:])
     lines = _orientations(flat[:, :3, :3], orient, unit, fmt)
     if a.shape[-1] == 4:

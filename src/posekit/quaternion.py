@@ -322,7 +322,7 @@ class UnitQuaternion(_QuaternionBase, Rotations):
         ``Quaternion(q).unit()`` does it on request), :func:`~posekit.isrot` for matrices.
         False skips this (and the finiteness check).
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------

@@ -94,7 +94,7 @@ class SE3(MatrixPose):
         ``(0, 0, 0, 1)`` (:func:`~posekit.ishom`). False skips this (and the finiteness
         check): the constructor then costs one array copy.
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------

@@ -441,7 +441,7 @@ class SO3(MatrixPose):
         (:func:`~posekit.isrot`). False skips this (and the finiteness check): the
         constructor then costs one array copy.
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------

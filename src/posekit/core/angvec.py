@@ -157,7 +157,7 @@ def tr2angvec(
     check : bool
         Refuse matrices that are not rotations (``False`` skips the test, for speed).
     atol : float, optional
-        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
+        Tolerance of the test (:func:`isrot`); default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------

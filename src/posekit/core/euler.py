@@ -53,7 +53,7 @@ from ._ops import (
     single_entries,
     stack_last,
 )
-from .rotations import check_entries, default_atol, hom_entries, single_rotation_ok
+from .rotations import ATOL64, check_entries, default_atol, hom_entries, single_rotation_ok
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
 
@@ -260,7 +260,7 @@ def rotation_in(
 
 def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[list[float]]:
     """Whether a fast path may read the single matrix's entries ``r``: they are there, and
-    ``check`` is False or they make a rotation to within ``atol`` (float64 default 1e-6).
+    ``check`` is False or they make a rotation to within ``atol`` (default ``ATOL64``).
 
     Anything else (a failed check, a ``check`` that is not a bool, a bad ``atol``) is left
     to the validated path, which says what is wrong.
@@ -268,7 +268,7 @@ def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[lis
     if r is None:
         return False
     if atol is None:
-        tol = 1e-6
+        tol = ATOL64
     elif type(atol) is float and 0.0 <= atol < math.inf:
         tol = atol
     else:
@@ -399,7 +399,7 @@ def tr2eul(
     check : bool
         Refuse matrices that are not rotations (``False`` skips the test, for speed).
     atol : float, optional
-        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
+        Tolerance of the test (:func:`isrot`); default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------
@@ -521,7 +521,7 @@ def tr2euler(
     check : bool
         Refuse matrices that are not rotations (``False`` skips the test, for speed).
     atol : float, optional
-        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
+        Tolerance of the test (:func:`isrot`); default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------

@@ -225,7 +225,7 @@ def trlog(
         :func:`isrot`, bottom row ``(0, 0, 0, 1)`` as :func:`ishom`); ``False`` skips the
         test, for speed.
     atol : float, optional
-        Tolerance of the test; default 1e-6 (float64) or 1e-4 (float32).
+        Tolerance of the test; default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------

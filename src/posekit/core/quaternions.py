@@ -220,7 +220,7 @@ def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArr
     check : bool
         Refuse matrices that are not rotations (``False`` skips the test, for speed).
     atol : float, optional
-        Tolerance of the test (:func:`isrot`); default 1e-6 (float64) or 1e-4 (float32).
+        Tolerance of the test (:func:`isrot`); default 2e-6 (float64) or 1e-4 (float32).
 
     Returns
     -------

@@ -263,9 +263,14 @@ def vexa(X: object) -> FloatArray:
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
 
-#: Validity tolerances (``|RᵀR - I|`` elementwise, unit norms, bottom rows) by dtype:
-#: data read from files and six-digit printouts pass, what is not a rotation does not.
-_VALID_ATOL = {np.dtype(np.float64): 1e-6, np.dtype(np.float32): 1e-4}
+#: The float64 validity tolerance. Rounding a rotation's entries to six decimals
+#: (``np.round(R, 6)``, ``%.5e``, KITTI-style files) moves each by at most 5e-7 and so each
+#: entry of ``RᵀR`` by at most ``2 * sqrt(3) * 5e-7 + 3 * (5e-7)² < 1.74e-6`` (a quarter of
+#: random rotations reach 1e-6): 2e-6 accepts every such printout, and still refuses a
+#: matrix whose ``|RᵀR - I|`` is 1e-5.
+ATOL64 = 2e-6
+#: Validity tolerances (``|RᵀR - I|`` elementwise, unit norms, bottom rows) by dtype.
+_VALID_ATOL = {np.dtype(np.float64): ATOL64, np.dtype(np.float32): 1e-4}
 #: Comparison tolerances (``isclose``) by dtype.
 _CLOSE_ATOL = {np.dtype(np.float64): 1e-10, np.dtype(np.float32): 1e-5}
 
@@ -295,13 +300,14 @@ def atol_value(atol: object) -> float | None:
 
 
 def default_atol(a: FloatArray, atol: object) -> float:
-    """The validity tolerance: ``atol``, else 1e-6 (float64) or 1e-4 (float32).
+    """The validity tolerance: ``atol``, else 2e-6 (float64, :data:`ATOL64`) or 1e-4
+    (float32).
 
     Used by every validity test (classes, readers, predicates); see :func:`close_atol` for
     comparisons.
     """
     v = atol_value(atol)
-    return _VALID_ATOL.get(a.dtype, 1e-6) if v is None else v
+    return _VALID_ATOL.get(a.dtype, ATOL64) if v is None else v
 
 
 def close_atol(a: FloatArray, atol: object) -> float:
@@ -446,7 +452,7 @@ def isrot(R: object, atol: float | None = None) -> Any:
     ----------
     R : array_like, shape (..., 3, 3)
     atol : float, optional
-        Absolute tolerance; default 1e-6 for float64 and 1e-4 for float32.
+        Absolute tolerance; default 2e-6 for float64 and 1e-4 for float32.
 
     Returns
     -------

@@ -349,7 +349,7 @@ def ishom(T: object, atol: float | None = None) -> Any:
     ----------
     T : array_like, shape (..., 4, 4)
     atol : float, optional
-        Absolute tolerance on ``|RᵀR - I|`` and on the bottom row; default 1e-6 (float64)
+        Absolute tolerance on ``|RᵀR - I|`` and on the bottom row; default 2e-6 (float64)
         or 1e-4 (float32).
 
     Returns
