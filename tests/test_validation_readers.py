@@ -321,3 +321,39 @@ def test_conversions_stay_strict() -> None:
         pk.r2q(np.zeros(3))
     with pytest.raises(TypeError, match=r"^R: expected real numbers"):
         pk.tr2eul("R")
+
+
+# -- functions built on the readers -------------------------------------------------------
+
+BUILT_ON: dict[str, tuple[Callable[[np.ndarray], Any], str]] = {
+    "trinterp-T": (lambda T: pk.trinterp(T, 0.5), "T"),
+    "trinterp-T-batch": (lambda T: pk.trinterp(T, [0.2, 0.5]), "T"),
+    "trinterp-T0": (lambda T: pk.trinterp(T, np.eye(len(T)), 0.5), "T0"),
+    "trinterp-T1": (lambda T: pk.trinterp(np.eye(len(T)), T, 0.5), "T1"),
+    "trinterp-T1-batch": (lambda T: pk.trinterp(np.eye(len(T)), T, [0.0, 1.0]), "T1"),
+    "trmean": (lambda T: pk.trmean(np.stack([np.eye(len(T)), T])), "T"),
+    "angdist-A": (lambda T: pk.angdist(T, np.eye(len(T))), "A"),
+    "angdist-B": (lambda T: pk.angdist(np.eye(3), T), "B"),
+}
+
+
+@pytest.mark.parametrize("name", BUILT_ON)
+def test_functions_built_on_readers_refuse_non_rotations(name: str) -> None:
+    """Interpolation, averages and distances name their own argument (also on trinterp's
+    single-pose fast path, and at s = 0 and 1, which return an input)."""
+    f, arg = BUILT_ON[name]
+    for R, err, det in NOT_ROTATIONS.values():
+        for x in (R, hom(R)):
+            with pytest.raises(ValueError, match=_message(arg, err, det)):
+                f(x)
+    f(np.round(R0, 6))
+    f(np.round(T0, 6))
+
+
+@pytest.mark.parametrize("name", [k for k in BUILT_ON if not k.startswith("angdist")])
+def test_functions_built_on_readers_refuse_a_bad_bottom_row(name: str) -> None:
+    f, arg = BUILT_ON[name]
+    T = T0.copy()
+    T[3, 1] = 1e-3
+    with pytest.raises(ValueError, match=rf"^{arg}: expected a rigid transform with bottom row"):
+        f(T)

@@ -12,7 +12,7 @@ from ._checks import as_real, boolean, choice, unit_factor
 from .core.angvec import tr2angvec
 from .core.euler import tr2eul
 from .core.quaternions import r2q
-from .core.rotations import check_bottom_rows, check_rotations, default_atol
+from .core.rotations import check_poses, default_atol
 from .core.rpy import tr2rpy
 
 __all__ = ["trprint"]
@@ -178,10 +178,7 @@ def trprint(
         raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
     tol = default_atol(a, atol)
     if boolean(check, "check"):
-        what = "a rigid transform with a rotation part" if a.shape[-1] == 4 else None
-        check_rotations(a[..., :3, :3], "T", tol, what or "a rotation matrix")
-        if what:
-            check_bottom_rows(a, tol, "T")
+        check_poses(a, "T", tol)
     flat = a.reshape(-1, *a.shape[-2:])
     lines = _orientations(flat[:, :3, :3], orient, unit, fmt)
     if a.shape[-1] == 4:

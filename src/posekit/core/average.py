@@ -23,6 +23,7 @@ import numpy as np
 from .._checks import FloatArray, as_real, as_rotation_part, as_shaped, raise_where, unit_factor
 from .angvec import tr2angvec
 from .quaternions import q2r, qunit, r2q
+from .rotations import check_poses, check_rotations
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
@@ -126,8 +127,9 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     R = as_rotation_part(T, "T")
     axes = _axes(axis, R.ndim - 2)
     w = _weights(weights, R.shape[:-2], axes)
-    Rm = q2r(qmean(r2q(R), w, axis))
-    a = np.asarray(T, dtype=R.dtype)
+    a = as_real(T, "T")
+    check_poses(a, "T")
+    Rm = q2r(qmean(r2q(R, check=False), w, axis))
     if a.shape[-1] == 3:
         return Rm
     t = (w[..., None] * a[..., :3, 3]).sum(axis=axes) / w.sum(axis=axes)[..., None]
@@ -158,13 +160,15 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     0.3
     """
     ra, rb = as_rotation_part(A, "A"), as_rotation_part(B, "B")
+    check_rotations(ra, "A")
+    check_rotations(rb, "B")
     try:
         rel = np.matmul(np.swapaxes(ra, -1, -2), rb)
     except ValueError:
         raise ValueError(
             f"A and B: batch shapes {ra.shape[:-2]} and {rb.shape[:-2]} do not broadcast"
         ) from None
-    return tr2angvec(rel, unit=unit)[0]
+    return tr2angvec(rel, unit=unit, check=False)[0]
 
 
 def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:

@@ -29,7 +29,7 @@ import numpy as np
 from .._checks import FAST_SCALARS, FloatArray, as_real, broadcast_shapes, raise_where
 from ._ops import F64, ArrayOps, Ops, ScalarOps, assemble
 from .quaternions import _r_entries, _shepperd_single, q2r, r2q, unit_quaternion
-from .rotations import hom_entries
+from .rotations import check_poses, hom_entries, single_pose_ok
 
 __all__ = ["qslerp", "trinterp"]
 
@@ -165,6 +165,8 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
             e1 is not None
             and (one or (e0 is not None and len(e0) == len(e1)))
             and (math.isfinite(frac))
+            and single_pose_ok(e1)
+            and (e0 is None or single_pose_ok(e0))
         ):
             n = 4 if len(e1) == 16 else 3
             if frac == 0.0:
@@ -181,15 +183,19 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
             raise TypeError("trinterp: s is missing (trinterp(T0, T1, s) or trinterp(T, s))")
         n = a1.shape[-1] if a1.ndim >= 2 else 0
         a0 = np.eye(n if n in (3, 4) else 4)
+        names = ("T0", "T")
     else:
         a0, a1 = as_real(T0, "T0"), as_real(T1, "T1")
+        names = ("T0", "T1")
     if a0.ndim < 2 or a0.shape[-2:] not in ((3, 3), (4, 4)) or a1.shape[-2:] != a0.shape[-2:]:
         raise ValueError(
             "T0, T1: expected both of shape (..., 4, 4) or both (..., 3, 3), got shapes "
             f"{a0.shape} and {a1.shape}"
         )
+    check_poses(a0, names[0])
+    check_poses(a1, names[1])
     t = as_real(s, "s")
-    q = qslerp(r2q(a0), r2q(a1), t)
+    q = qslerp(r2q(a0, check=False), r2q(a1, check=False), t)
     R = q2r(q)
     batch = R.shape[:-2]
     if a0.shape[-1] == 3:

@@ -442,6 +442,28 @@ def check_bottom_rows(T: FloatArray, tol: float, name: str) -> None:
         )
 
 
+def check_poses(a: FloatArray, name: str, atol: object = None) -> None:
+    """:func:`check_rotations` for rotations ``(..., 3, 3)``; for transforms ``(..., 4, 4)``
+    the rotation parts and the bottom rows (:func:`check_bottom_rows`), as
+    :func:`~posekit.ishom`."""
+    tol = default_atol(a, atol)
+    if a.shape[-1] == 4:
+        check_rotations(a[..., :3, :3], name, tol, "a rigid transform with a rotation part")
+        check_bottom_rows(a, tol, name)
+    else:
+        check_rotations(a, name, tol)
+
+
+def single_pose_ok(e: list[float]) -> bool:
+    """Whether the 9 (3x3) or 16 (4x4) entries of one matrix are a rotation or a rigid
+    transform to the default float64 tolerance (the fast paths' :func:`check_poses`)."""
+    if len(e) == 9:
+        return single_rotation_ok(e, ATOL64)
+    r = [e[0], e[1], e[2], e[4], e[5], e[6], e[8], e[9], e[10]]
+    bottom = max(abs(e[12]), abs(e[13]), abs(e[14]), abs(e[15] - 1.0))
+    return bottom <= ATOL64 and single_rotation_ok(r, ATOL64)
+
+
 def isrot(R: object, atol: float | None = None) -> Any:
     """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
 
