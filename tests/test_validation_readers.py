@@ -169,8 +169,9 @@ def test_check_must_be_a_bool(reader: str) -> None:
 def test_trlog_refuses_a_bad_bottom_row(twist: bool) -> None:
     T = T0.copy()
     T[3, 0] = 1e-3
-    with pytest.raises(ValueError, match=r"^T: expected a rigid transform with bottom row "):
-        pk.trlog(T, twist)
+    for check in (True, np.True_):
+        with pytest.raises(ValueError, match=r"^T: expected a rigid transform with bottom row "):
+            pk.trlog(T, twist, check=check)
     msg = r"got \(0\.001, 0, 0, 1\) \(at batch index \(1,\)\)$"
     with pytest.raises(ValueError, match=msg):
         pk.trlog(np.stack([T0, T]), twist)

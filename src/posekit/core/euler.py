@@ -230,34 +230,6 @@ def angles_out(
     return stack_last((a, b, c), batch, dtype)
 
 
-_WHAT = {3: "a rotation matrix", 4: "a rigid transform with a rotation part"}
-
-
-def rotation_in(
-    R: object, name: str = "R", check: object = True, atol: object = None
-) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
-    """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype.
-
-    With ``check`` (validated as a bool) the entries must be those of rotations to within
-    ``atol`` (:func:`~posekit.core.rotations.check_entries`, computed from the entries
-    read here, so on a blocked batch inside the same block); a ``ValueError`` names
-    ``name`` and the batch index otherwise.
-    """
-    checked = boolean(check, "check")
-    r = single_entries(R)
-    if r is not None:
-        tol = default_atol(R, atol)  # type: ignore[arg-type]
-        if not checked or single_rotation_ok(r, tol):
-            return r, None, np.float64, ScalarOps
-    full = as_real(R, name)
-    a = as_rotation_part(full, name)
-    e = entries(a)
-    tol = default_atol(a, atol)
-    if checked:
-        check_entries(e, tol, name, _WHAT[full.shape[-1]])
-    return e, a.shape[:-2], a.dtype, ArrayOps
-
-
 def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[list[float]]:
     """Whether a fast path may read the single matrix's entries ``r``: they are there, and
     ``check`` is False or they make a rotation to within ``atol`` (default ``ATOL64``).
@@ -276,6 +248,32 @@ def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[lis
     if check is True:
         return single_rotation_ok(r, tol)
     return check is False
+
+
+_WHAT = {3: "a rotation matrix", 4: "a rigid transform with a rotation part"}
+
+
+def rotation_in(
+    R: object, name: str = "R", check: object = True, atol: object = None
+) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
+    """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype.
+
+    With ``check`` (validated as a bool) the entries must be those of rotations to within
+    ``atol`` (:func:`~posekit.core.rotations.check_entries`, computed from the entries
+    read here, so on a blocked batch inside the same block); a ``ValueError`` names
+    ``name`` and the batch index otherwise.
+    """
+    r = single_entries(R)
+    if fast_ok(r, check, atol):
+        return r, None, np.float64, ScalarOps
+    checked = boolean(check, "check")
+    full = as_real(R, name)
+    a = as_rotation_part(full, name)
+    e = entries(a)
+    tol = default_atol(a, atol)
+    if checked:
+        check_entries(e, tol, name, _WHAT[full.shape[-1]])
+    return e, a.shape[:-2], a.dtype, ArrayOps
 
 
 _LOCK_TOL: dict[Any, float] = {}

@@ -48,7 +48,7 @@ from ._ops import (
 from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import shepperd
-from .rotations import check_bottom_rows, default_atol, hom_entries, skew, skewa
+from .rotations import ATOL64, check_bottom_rows, default_atol, hom_entries, skew, skewa
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 
@@ -196,6 +196,16 @@ def trexp(x: object) -> FloatArray:
     return assemble(hom_entries(r, t), batch, 4, dtype)
 
 
+def _check_bottom_row(a: FloatArray, batch: tuple[int, ...] | None, atol: object) -> None:
+    """:func:`check_bottom_rows`, on Python floats for a single float64 transform."""
+    if batch is None and (atol is None or type(atol) is float):
+        tol = ATOL64 if atol is None else atol
+        b = a[3].tolist()
+        if max(abs(b[0]), abs(b[1]), abs(b[2]), abs(b[3] - 1.0)) <= tol:
+            return
+    check_bottom_rows(a, default_atol(a, atol), "T")
+
+
 def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
     """Rotation vector of a unit quaternion with ``s >= 0``, and its angle."""
     w, x, y, z = q
@@ -249,8 +259,8 @@ def trlog(
     w, theta = _so3_log(q, xp)
     a: Any = T if batch is None else as_real(T, "T")  # validated by shepperd
     if a.shape[-1] == 4:
-        if check:
-            check_bottom_rows(a, default_atol(a, atol), "T")
+        if check:  # a bool: shepperd has validated it
+            _check_bottom_row(a, batch, atol)
         t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
         v = _vmul(w, t, -0.5, _d(theta, xp))
         xi = stack_last((*v, *w), batch, dtype)

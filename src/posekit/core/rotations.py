@@ -418,9 +418,35 @@ def check_rotations(
     raise_not_rotations(*rotation_error(R, name), tol, name, what)
 
 
+def rotations_ok(r: Any, tol: float) -> Any:
+    """Whether each matrix is a rotation, from its nine entries (arrays of the batch shape):
+    the test of :func:`single_rotation_ok` in the same arithmetic (so exactly
+    ``max |RᵀR - I| <= tol`` and ``det R > 0`` of :func:`rotation_error`), without
+    forming the maximum."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    abs_ = np.abs
+    with np.errstate(invalid="ignore", over="ignore"):
+        ok = abs_(r11 * r11 + r21 * r21 + r31 * r31 - 1.0) <= tol
+        ok &= abs_(r12 * r12 + r22 * r22 + r32 * r32 - 1.0) <= tol
+        ok &= abs_(r13 * r13 + r23 * r23 + r33 * r33 - 1.0) <= tol
+        ok &= abs_(r11 * r12 + r21 * r22 + r31 * r32) <= tol
+        ok &= abs_(r11 * r13 + r21 * r23 + r31 * r33) <= tol
+        ok &= abs_(r12 * r13 + r22 * r23 + r32 * r33) <= tol
+        det = (
+            r11 * (r22 * r33 - r23 * r32)
+            - r12 * (r21 * r33 - r23 * r31)
+            + r13 * (r21 * r32 - r22 * r31)
+        )
+        ok &= det > 0.0
+    return ok
+
+
 def check_entries(r: Any, tol: float, name: str, what: str = "a rotation matrix") -> None:
     """:func:`raise_not_rotations` for the nine entries ``r`` (arrays of the batch shape)
-    of a stack of matrices, as the readers hold them."""
+    of a stack of matrices, as the readers hold them: :func:`rotations_ok` on them, and
+    the sizes of the violation only when there is one."""
+    if np.all(rotations_ok(r, tol)):
+        return
     with np.errstate(invalid="ignore", over="ignore"):
         err, det = _gram_det(r, np.maximum, np.abs)
     raise_not_rotations(err, det, tol, name, what)
@@ -504,10 +530,7 @@ def isrot(R: object, atol: float | None = None) -> Any:
         a = as_shaped(R, "R", (3, 3), finite=False)
     except (TypeError, ValueError):
         return False
-    tol = default_atol(a, tol_opt)
-    err, det = rotation_error(a)
-    with np.errstate(invalid="ignore"):
-        ok = np.asarray((err <= tol) & (det > 0))
+    ok = np.asarray(rotations_ok(entries(a), default_atol(a, tol_opt)))
     return ok if ok.ndim else bool(ok)
 
 
