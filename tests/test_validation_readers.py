@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 from hypothesis import given
+from hypothesis import strategies as st
 
 import posekit as pk
 from posekit import SO3, UnitQuaternion
@@ -358,3 +359,30 @@ def test_functions_built_on_readers_refuse_a_bad_bottom_row(name: str) -> None:
     T[3, 1] = 1e-3
     with pytest.raises(ValueError, match=rf"^{arg}: expected a rigid transform with bottom row"):
         f(T)
+
+
+@given(
+    rotations(),
+    st.floats(-10.0, -1.0),
+    st.integers(0, 2**32 - 1),
+    st.sampled_from([np.float64, np.float32]),
+)
+def test_readers_refuse_exactly_what_isrot_refuses(
+    R: np.ndarray, log_eps: float, seed: int, dtype: type
+) -> None:
+    """One test everywhere: a perturbed rotation is read iff isrot says it is one (also
+    near the tolerance, and with the sign flipped: a reflection)."""
+    noise = np.random.default_rng(seed).normal(size=(3, 3))
+    for M in (R + 10.0**log_eps * noise, -(R + 10.0**log_eps * noise)):
+        M = M.astype(dtype)
+        ok = pk.isrot(M)
+        assert ok == bool(pk.isrot(M[None])[0])
+        for f, name in READERS.values():
+            if ok:
+                f(M)
+                f(M[None])
+            else:
+                with pytest.raises(ValueError, match=rf"^{name}: expected "):
+                    f(M)
+                with pytest.raises(ValueError, match=r"\(at batch index \(0,\)\)$"):
+                    f(M[None])
