@@ -360,12 +360,12 @@ def single_rotation_ok(r: list[float], tol: float) -> bool:
     that short-circuit at the first failed test (the fast paths' check)."""
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     return (
-        -tol <= r11 * r11 + r21 * r21 + r31 * r31 - 1.0 <= tol
-        and -tol <= r12 * r12 + r22 * r22 + r32 * r32 - 1.0 <= tol
-        and -tol <= r13 * r13 + r23 * r23 + r33 * r33 - 1.0 <= tol
-        and -tol <= r11 * r12 + r21 * r22 + r31 * r32 <= tol
-        and -tol <= r11 * r13 + r21 * r23 + r31 * r33 <= tol
-        and -tol <= r12 * r13 + r22 * r23 + r32 * r33 <= tol
+        abs(r11 * r11 + r21 * r21 + r31 * r31 - 1.0) <= tol
+        and abs(r12 * r12 + r22 * r22 + r32 * r32 - 1.0) <= tol
+        and abs(r13 * r13 + r23 * r23 + r33 * r33 - 1.0) <= tol
+        and abs(r11 * r12 + r21 * r22 + r31 * r32) <= tol
+        and abs(r11 * r13 + r21 * r23 + r31 * r33) <= tol
+        and abs(r12 * r13 + r22 * r23 + r32 * r33) <= tol
         and r11 * (r22 * r33 - r23 * r32)
         - r12 * (r21 * r33 - r23 * r31)
         + r13 * (r21 * r32 - r22 * r31)
