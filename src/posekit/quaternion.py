@@ -95,7 +95,7 @@ class UnitQuaternion(Quaternion, Rotations):
         ``Quaternion(q).unit()`` does it on request), :func:`~posekit.isrot` for matrices.
         False skips this (and the finiteness check).
     atol : float, optional
-        Tolerance of the check; default as :func:`~posekit.isrot`.
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------
@@ -138,7 +138,7 @@ class UnitQuaternion(Quaternion, Rotations):
 
     @classmethod
     def _from_rotation(cls, R: FloatArray) -> UnitQuaternion:
-        return cls._wrap(r2q(R))
+        return cls._wrap(r2q(R, check=False))
 
     def _rotation(self) -> FloatArray:
         return q2r(self._data)

@@ -107,7 +107,7 @@ class SE3(MatrixPose):
         ``(0, 0, 0, 1)`` (:func:`~posekit.ishom`). False skips this (and the finiteness
         check): the constructor then costs one array copy.
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------
@@ -349,7 +349,7 @@ class SE3(MatrixPose):
         >>> SE3.Rx(0.3).UnitQuaternion() == UnitQuaternion.Rx(0.3)
         True
         """
-        return UnitQuaternion._wrap(r2q(self._data))
+        return UnitQuaternion._wrap(r2q(self._data, check=False))
 
     # -- layouts and interop --------------------------------------------------------------
 
@@ -368,7 +368,7 @@ class SE3(MatrixPose):
         >>> t, q
         (array([1., 2., 3.]), array([1., 0., 0., 0.]))
         """
-        return transl(self._data), r2q(self._data)
+        return transl(self._data), r2q(self._data, check=False)
 
     @classmethod
     def from_tq(cls, t: object, q: object, *, check: bool = True, atol: float | None = None) -> SE3:
