@@ -428,3 +428,17 @@ def test_float32_in_is_float32_out(name: str) -> None:
         assert np.asarray(a).dtype == F32, name
         assert np.asarray(b).dtype == np.float64, name
         assert max_err(a, b) <= 1e-5 * max(1.0, float(np.max(np.abs(b)))), name
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: pk.q2r([10**400, 0.5, 0, 0]), "q"),
+        (lambda: pk.rotx([10**400, 0.5]), "theta"),
+        (lambda: pk.transl([10**400, 0.5, 1]), "t"),
+        (lambda: pk.qqmul([1.0, 0, 0, 0], [np.float64(2.0), 10**400, 0, 0]), "q2"),
+    ],
+)
+def test_a_huge_integer_among_floats_is_named(call: Callable[[], object], name: str) -> None:
+    with pytest.raises(ValueError, match=f"^{name}: expected finite numbers, got an integer too"):
+        call()

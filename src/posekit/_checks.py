@@ -20,6 +20,10 @@ FloatArray = NDArray[np.floating[Any]]
 #: Python and NumPy scalar types that single-pose fast paths accept as they are.
 FAST_SCALARS = frozenset({float, int, np.float64})
 
+#: Element types of an object array that are real numbers (an int too large for a float
+#: makes NumPy keep a list of them as objects).
+_REAL_TYPES = frozenset({int, float, np.float64, np.float32, np.int64, np.int32})
+
 _UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 
 
@@ -103,7 +107,8 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
             a = a.astype(np.float64)
     elif kind in "iu":
         a = a.astype(np.float64)
-    elif kind == "O" and a.size and all(type(e) is int for e in a.flat):
+    elif kind == "O" and a.size and all(type(e) in _REAL_TYPES for e in a.flat):
+        # NumPy keeps real numbers as objects only when an integer does not fit a float
         raise ValueError(f"{name}: expected finite numbers, got an integer too large for a float")
     else:
         what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes"}.get(
