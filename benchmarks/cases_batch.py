@@ -179,6 +179,11 @@ def _angle_cases() -> list[Case]:
             rebuilds_rotation("R", pk.eul2r),
             [
                 V("posekit", "tr2eul(R)", bound("posekit:tr2eul", "R")),
+                V(
+                    "posekit.nocheck",
+                    "tr2eul(R, check=False)",
+                    bound("posekit:tr2eul", "R", check=False),
+                ),
                 V("numpy", "np.arctan2 on views", bound(fn.tr2eul, "R")),
                 V("spatialmath", "SO3(R).eul()", obj_method(SO3, "R", "eul")),
                 V(
@@ -225,6 +230,11 @@ def _angle_cases() -> list[Case]:
             rebuilds_rotation("R", pk.rpy2r),
             [
                 V("posekit", "tr2rpy(R)", bound("posekit:tr2rpy", "R")),
+                V(
+                    "posekit.nocheck",
+                    "tr2rpy(R, check=False)",
+                    bound("posekit:tr2rpy", "R", check=False),
+                ),
                 V("numpy", "np.arctan2 on views", bound(fn.tr2rpy, "R")),
                 V(
                     "spatialmath",
@@ -267,6 +277,11 @@ def _angle_cases() -> list[Case]:
             rebuilds_rotation("R", lambda g: pk.angvec2r(*g)),
             [
                 V("posekit", "tr2angvec(R)", bound("posekit:tr2angvec", "R")),
+                V(
+                    "posekit.nocheck",
+                    "tr2angvec(R, check=False)",
+                    bound("posekit:tr2angvec", "R", check=False),
+                ),
                 V("numpy", "np Shepperd, arctan2", bound(fn.tr2angvec, "R")),
                 V("spatialmath", "SO3(R).angvec()", obj_method(SO3, "R", "angvec")),
                 V(
@@ -310,6 +325,11 @@ def _quaternion_cases() -> list[Case]:
             same_quaternion,
             [
                 V("posekit", "r2q(R)", bound("posekit:r2q", "R")),
+                V(
+                    "posekit.nocheck",
+                    "r2q(R, check=False)",
+                    bound("posekit:r2q", "R", check=False),
+                ),
                 V("numpy", "np Shepperd (np.choose)", bound(fn.r2q, "R")),
                 V(
                     "spatialmath",

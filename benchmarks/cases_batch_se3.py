@@ -229,6 +229,12 @@ def se3_cases() -> list[Case]:
                     bound("posekit:trlog", "T", twist=True),
                     needs="trlog",
                 ),
+                V(
+                    "posekit.nocheck",
+                    "trlog(T, twist=True, check=False)",
+                    bound("posekit:trlog", "T", twist=True, check=False),
+                    needs="trlog",
+                ),
                 V("numpy", "np Shepperd, V⁻¹ t", bound(fn.trlog, "T")),
                 V(
                     "spatialmath",

@@ -278,6 +278,12 @@ def _lie() -> list[Case]:
                     bound("posekit:trlog", "T", twist=True),
                     needs="trlog",
                 ),
+                V(
+                    "posekit.nocheck",
+                    "trlog(T, twist=True, check=False)",
+                    bound("posekit:trlog", "T", twist=True, check=False),
+                    needs="trlog",
+                ),
                 V("math", "math Shepperd, V⁻¹ t", bound(fm.trlog, "T")),
                 V("numpy", "np Shepperd, V⁻¹ t", bound(fn.trlog, "T")),
                 V(SMB, "trlog(T, twist=True)", bound(f"{SMB}:trlog", "T", twist=True)),

@@ -188,6 +188,11 @@ def _angles_of(name: str, seq: str, title: str) -> Case:
         rebuilds_rotation("R", pk.eul2r if zyz else pk.rpy2r),
         (
             V("posekit", f"{name}(R)", bound(f"posekit:{name}", "R")),
+            V(
+                "posekit.nocheck",
+                f"{name}(R, check=False)",
+                bound(f"posekit:{name}", "R", check=False),
+            ),
             V("math", "tolist, math.atan2", bound(floor_m, "R")),
             V("numpy", "np.arctan2 on views", bound(floor_n, "R")),
             V(
@@ -238,6 +243,11 @@ def _tr2angvec() -> Case:
         rebuilds_rotation("R", lambda g: pk.angvec2r(*g)),
         (
             V("posekit", "tr2angvec(R)", bound("posekit:tr2angvec", "R")),
+            V(
+                "posekit.nocheck",
+                "tr2angvec(R, check=False)",
+                bound("posekit:tr2angvec", "R", check=False),
+            ),
             V("math", "math Shepperd, atan2", bound(fm.tr2angvec, "R")),
             V("numpy", "np Shepperd, arctan2", bound(fn.tr2angvec, "R")),
             V(SMB, "tr2angvec(R)", bound(f"{SMB}:tr2angvec", "R")),
@@ -287,6 +297,7 @@ def _r2q() -> Case:
         same_quaternion,
         (
             V("posekit", "r2q(R)", bound("posekit:r2q", "R")),
+            V("posekit.nocheck", "r2q(R, check=False)", bound("posekit:r2q", "R", check=False)),
             V("math", "math Shepperd", bound(fm.r2q, "R")),
             V("numpy", "np Shepperd (np.choose)", bound(fn.r2q, "R")),
             V(SMB, "r2q(R)", bound(f"{SMB}:r2q", "R")),

@@ -29,6 +29,7 @@ ATOL = 1e-9
 #: Table columns, in order: posekit, the two floors, then the peers.
 LIBS = (
     "posekit",
+    "posekit.nocheck",
     "math",
     "numpy",
     "spatialmath.base",
@@ -42,6 +43,7 @@ LIBS = (
 )
 LABELS = {
     "posekit": "posekit",
+    "posekit.nocheck": "posekit check=False",
     "math": "math floor",
     "numpy": "NumPy floor",
     "spatialmath.base": "spatialmath.base",
@@ -53,7 +55,9 @@ LABELS = {
     "pytransform3d.fast": "pytransform3d fast path",
     "quaternion": "numpy-quaternion",
 }
-FLOORS = ("math", "numpy")
+#: Columns that are references, not peers: the two floors, and posekit itself without the
+#: validity check of the functions that read a rotation (what the check costs).
+FLOORS = ("math", "numpy", "posekit.nocheck")
 PEERS = tuple(lib for lib in LIBS if lib != "posekit" and lib not in FLOORS)
 #: A peer's *fast path* column (its fastest equivalent call: input trusted or only checked,
 #: as posekit's, objects prepared where they store the input) and its default column.
@@ -62,6 +66,7 @@ FAST = {"scipy.fast": "scipy", "pytransform3d.fast": "pytransform3d"}
 #: The module each library needs, and the distribution that carries its version.
 _MODULE = {
     "posekit": ("posekit", "posekit"),
+    "posekit.nocheck": ("posekit", "posekit"),
     "math": ("math", ""),
     "numpy": ("numpy", "numpy"),
     "spatialmath.base": ("spatialmath.base", "spatialmath-python"),
