@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 from collections.abc import Callable, Sequence
 from operator import mul
 from typing import Any, TypeVar
@@ -306,3 +307,211 @@ def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs:
         for o, p in zip(outs, (res,) if single else res, strict=True):
             o[i : i + BLOCK] = p
     return outs[0] if single else tuple(outs)
+
+
+# -- other array libraries -------------------------------------------------------------
+#
+# Arrays that are not NumPy's (torch, JAX, CuPy, array-api-strict, ...) take the generic
+# path: :func:`foreign` finds their namespace (array-api-compat, imported only then), a
+# :class:`GenericOps` built from it computes the same formulas, and the input adapters
+# below read and assemble arrays without in-place writes, fancy indexing or a Python
+# branch on array values. NumPy arrays, Python numbers and sequences never come here.
+# A Dask branch belongs in :func:`dispatch`, where the namespace is known.
+
+#: Types that always take today's NumPy paths (checked before anything else).
+_NATIVE = frozenset(
+    {np.ndarray, float, int, bool, list, tuple, str, type(None), np.float64, np.float32}
+)
+
+
+def _library(x: object) -> str:
+    top = type(x).__module__.split(".")[0]
+    return "jax" if top == "jaxlib" else top
+
+
+def foreign(args: Sequence[Any]) -> Any:
+    """The array namespace of the non-NumPy arrays among ``args``, or None for none.
+
+    Raises ``TypeError`` naming both libraries when the arrays come from two (a NumPy
+    array beside a torch tensor counts: convert one of them).
+    """
+    arrays = [
+        a
+        for a in args
+        if type(a) not in _NATIVE
+        and not isinstance(a, (np.ndarray, np.generic))
+        and hasattr(a, "__array_namespace__") | (_library(a) in ("torch", "cupy"))
+    ]
+    if not arrays:
+        return None
+    libs = {_library(a) for a in arrays}
+    libs |= {"numpy" for a in args if isinstance(a, np.ndarray)}
+    if len(libs) > 1:
+        raise TypeError(
+            "expected arrays from one array library, got a mix of "
+            + " and ".join(sorted(libs))
+            + "; convert them to one library first"
+        )
+    from array_api_compat import array_namespace
+
+    return array_namespace(*arrays)
+
+
+def tracing(x: object) -> bool:
+    """Whether ``x`` is being traced (``jax.jit``, ``torch.compile``): its values are
+    unknown, so value checks follow the rule of :mod:`posekit._checks`."""
+    jax = sys.modules.get("jax")
+    if jax is not None and isinstance(x, jax.core.Tracer):
+        return True
+    torch = sys.modules.get("torch")
+    return torch is not None and bool(torch.compiler.is_compiling())
+
+
+class GenericOps:
+    """Operations on the arrays of one array-API namespace, one dtype and one device.
+
+    The elementary functions of :class:`ArrayOps`, with Python numbers accepted wherever
+    an array is, plus the adapters the formulas need (``stack``, ``assemble``, ``cols``)
+    and the record of value checks made under tracing (``bad``, see :meth:`refuse`).
+    """
+
+    def __init__(self, xp: Any, dtype: Any, device: Any, traced: bool) -> None:
+        self.xp, self.dtype, self.device, self.traced = xp, dtype, device, traced
+        self.bad: Any = None
+        self.sqrt, self.cos, self.sin, self.atan2 = xp.sqrt, xp.cos, xp.sin, xp.atan2
+        self.abs, self.maximum, self.hypot = xp.abs, xp.maximum, xp.hypot
+
+    def const(self, v: Any) -> Any:
+        """``v`` as an array of this dtype and device (arrays pass through)."""
+        if isinstance(v, (int, float)):
+            return self.xp.asarray(v, dtype=self.dtype, device=self.device)
+        return v
+
+    def where(self, cond: Any, a: Any, b: Any) -> Any:
+        return self.xp.where(cond, self.const(a), self.const(b))
+
+    def wrap(self, a: Any) -> Any:
+        a = self.where(a > PI, a - TWO_PI, a)
+        return self.where(a <= -PI, a + TWO_PI, a)
+
+    def polar(self, y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
+        """As :class:`ScalarOps`; the radius from its square, the double where at 0."""
+        n2 = x * x + y * y
+        small = n2 <= tol * tol
+        n = self.sqrt(self.where(small, 1.0, n2))
+        a = self.where(small, 0.0, self.atan2(self.where(small, 0.0, y), self.where(small, 1.0, x)))
+        a = self.where(a <= -PI, PI, a)
+        return (
+            self.where(small, 0.0, n),
+            a,
+            self.where(small, 1.0, x / n),
+            self.where(small, 0.0, y / n),
+        )
+
+    def stack(self, entries: Sequence[Any], axis: int = -1) -> Any:
+        """Stack entries (arrays that broadcast, or Python numbers) along a new last axis."""
+        xp = self.xp
+        arrays = [e for e in entries if not isinstance(e, (int, float))]
+        shape = xp.broadcast_arrays(*arrays)[0].shape if len(arrays) > 1 else arrays[0].shape
+        full = [
+            xp.full(shape, e, dtype=self.dtype, device=self.device)
+            if isinstance(e, (int, float))
+            else xp.broadcast_to(e, shape)
+            for e in entries
+        ]
+        return xp.stack(full, axis=axis)
+
+    def assemble(self, entries: Sequence[Any], n: int) -> Any:
+        """An ``(..., n, n)`` array from its ``n * n`` entries in row-major order."""
+        s = self.stack(entries)
+        return self.xp.reshape(s, (*s.shape[:-1], n, n))
+
+    def refuse(self, bad: Any, message: str) -> None:
+        """A failed value check: ``ValueError`` (with the first batch index) on an eager
+        array; under tracing, ``bad`` is kept so that :meth:`out` puts NaN there."""
+        if self.traced:
+            self.bad = bad if self.bad is None else (self.bad | bad)
+            return
+        xp = self.xp
+        if bool(xp.any(bad)):
+            idx = ""
+            if bad.ndim:
+                first = [int(i[0]) for i in xp.nonzero(bad)]
+                idx = f" (at batch index {tuple(first)})"
+            raise ValueError(message + idx)
+
+    def merge(self, other: GenericOps) -> None:
+        """Take over the traced refusals of the ops of another argument."""
+        if other.bad is not None:
+            self.bad = other.bad if self.bad is None else (self.bad | other.bad)
+        self.traced = self.traced or other.traced
+
+    def out(self, result: Any, trailing: int) -> Any:
+        """``result`` with NaN in the poses a traced value check refused."""
+        if self.bad is None:
+            return result
+        mask = self.xp.reshape(self.bad, (*self.bad.shape, *(1,) * trailing))
+        return self.where(mask, math.nan, result)
+
+
+def generic_in(
+    x: Any, xp: Any, name: str, trailing: tuple[int, ...], finite: bool = True
+) -> tuple[Any, GenericOps]:
+    """``x`` (an array of namespace ``xp``) as a real floating array with the trailing
+    shape ``trailing``, and the :class:`GenericOps` of its dtype and device.
+
+    Integers become float64; booleans and complex numbers are a ``TypeError``; a wrong
+    shape is a ``ValueError`` (both always raised, traced or not); with ``finite``, NaN
+    or infinity is refused by :meth:`GenericOps.refuse`.
+    """
+    from array_api_compat import device as device_of
+
+    a = (
+        x
+        if hasattr(x, "__array_namespace__") or _library(x) in ("torch", "cupy")
+        else xp.asarray(x)
+    )
+    if xp.isdtype(a.dtype, "integral"):
+        a = xp.astype(a, xp.float64)
+    elif not xp.isdtype(a.dtype, "real floating"):
+        raise TypeError(f"{name}: expected real numbers, got an array of dtype {a.dtype}")
+    k = len(trailing)
+    if a.ndim < k or tuple(a.shape[a.ndim - k :]) != trailing:
+        expected = "(..., " + ", ".join(str(n) for n in trailing) + ")"
+        raise ValueError(f"{name}: expected shape {expected}, got shape {tuple(a.shape)}")
+    ops = GenericOps(xp, a.dtype, device_of(a), tracing(a))
+    if finite:
+        axes = tuple(range(a.ndim - k, a.ndim))
+        bad = ~xp.all(xp.isfinite(a), axis=axes) if k else ~xp.isfinite(a)
+        ops.refuse(bad, f"{name}: expected finite numbers, got NaN or infinity")
+    return a, ops
+
+
+def cols(a: Any, n: int) -> list[Any]:
+    """The ``n`` components along the last axis of ``a``."""
+    return [a[..., k] for k in range(n)]
+
+
+def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:
+    """Send calls with non-NumPy arrays to ``generic(xp, *args, **kwargs)``.
+
+    The one place where a call leaves the NumPy path: NumPy arrays, numbers and
+    sequences cost one type test per positional argument. (A Dask branch goes here:
+    ``xp`` is then ``dask.array``'s namespace, and the call can map ``generic`` or the
+    NumPy function over blocks.)
+    """
+
+    def decorate(f: _F) -> _F:
+        @functools.wraps(f)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            for a in args:
+                if type(a) not in _NATIVE:
+                    xp = foreign(args)
+                    if xp is not None:
+                        return generic(xp, *args, **kwargs)
+                    break
+            return f(*args, **kwargs)
+
+        return wrapper  # type: ignore[return-value]
+
+    return decorate

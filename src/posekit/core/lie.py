@@ -44,10 +44,14 @@ import numpy as np
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
 from ._ops import (
     ArrayOps,
+    GenericOps,
     Ops,
     ScalarOps,
     assemble,
     blockwise,
+    cols,
+    dispatch,
+    generic_in,
     row_norms,
     scaled,
     single_vector,
@@ -56,8 +60,18 @@ from ._ops import (
 )
 from .angvec import rodrigues
 from .euler import matrix_out
-from .quaternions import shepperd
-from .rotations import ATOL64, check_bottom_rows, default_atol, hom_entries, skew, skewa
+from .quaternions import shepperd, shepperd_select
+from .rotations import (
+    ATOL64,
+    check_bottom_rows,
+    default_atol,
+    generic_rotation_in,
+    generic_tol,
+    hom_entries,
+    skew,
+    skew_entries,
+    skewa,
+)
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 
@@ -226,6 +240,48 @@ def _check_skew(S: FloatArray, name: str) -> None:
 # -- exponential and logarithm -----------------------------------------------------
 
 
+def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps]:
+    """:func:`_tangent` for the arrays of namespace ``xp``."""
+    shape = tuple(x.shape)  # type: ignore[attr-defined]
+    if len(shape) >= 2 and shape[-2:] in ((3, 3), (4, 4)):
+        a, ops = generic_in(x, xp, "x", shape[-2:])
+        s = a[..., :3, :3]
+        asym = xp.max(ops.abs(s + xp.matrix_transpose(s)), axis=(-2, -1))
+        tol = 1e-5 if xp.finfo(ops.dtype).bits == 32 else 1e-10
+        big = ops.maximum(ops.const(1.0), xp.max(ops.abs(s), axis=(-2, -1)))
+        ops.refuse(asym > tol * big, "x: expected skew-symmetric matrices (S = -Sᵀ)")
+        c = [a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]]
+        if shape[-1] == 4:
+            ops.refuse(
+                xp.max(ops.abs(a[..., 3, :]), axis=-1) > 0.0,
+                "x: expected an se(3) matrix with bottom row (0, 0, 0, 0)",
+            )
+            c = [a[..., 0, 3], a[..., 1, 3], a[..., 2, 3], *c]
+        return c, ops
+    if len(shape) >= 1 and shape[-1] in (3, 6):
+        a, ops = generic_in(x, xp, "x", shape[-1:])
+        return cols(a, shape[-1]), ops
+    raise ValueError(
+        f"x: expected shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4), got shape {shape}"
+    )
+
+
+def _x_trexp(xp: Any, x: object) -> Any:
+    c, ops = _x_tangent(xp, x)
+    u = c[-3:]
+    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
+    pos = n2 > 0.0  # the double where: sqrt never sees 0, so its gradient stays finite
+    theta = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+    ops.refuse(theta == math.inf, _HUGE)
+    a, b, *bc = _abc(_parts(theta, theta, ops), 1.0, ops, len(c) == 6)
+    r = rodrigues(a, b, *u)
+    if not bc:
+        return ops.out(ops.assemble(r, 3), 2)
+    t = _vmul(u, c[:3], *bc)
+    return ops.out(ops.assemble(hom_entries(r, t), 4), 2)
+
+
+@dispatch(_x_trexp)
 @blockwise((1,))
 def trexp(x: object) -> FloatArray:
     """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
@@ -282,12 +338,40 @@ def _check_bottom_row(a: FloatArray, batch: tuple[int, ...] | None, atol: object
 def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
     """Rotation vector of a unit quaternion with ``s >= 0``, and its angle."""
     w, x, y, z = q
-    n = xp.sqrt(x * x + y * y + z * z)
-    theta = 2.0 * xp.atan2(n, w)
-    k = xp.where(n > 0.0, theta / xp.where(n > 0.0, n, 1.0), 2.0)
+    n2 = x * x + y * y + z * z
+    pos = n2 > 0.0  # the double where: neither sqrt nor the division ever sees 0
+    ns = xp.sqrt(xp.where(pos, n2, 1.0))
+    theta = 2.0 * xp.atan2(xp.where(pos, ns, 0.0), w)
+    k = xp.where(pos, theta / ns, 2.0)
     return (k * x, k * y, k * z), theta
 
 
+def _x_trlog(
+    xp: Any, T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
+) -> Any:
+    r, ops, a = generic_rotation_in(xp, T, "T", check, atol)
+    w, theta = _so3_log(shepperd_select(r, ops), ops)
+    if a.shape[-1] == 4:
+        if check:
+            one = (0.0, 0.0, 0.0, 1.0)
+            dev = [ops.abs(a[..., 3, k] - one[k]) for k in range(4)]
+            worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
+            tol = generic_tol(ops, atol)
+            ops.refuse(worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+        v = _vmul(w, [a[..., k, 3] for k in range(3)], -0.5, _d(theta, ops))
+        x, y, z = w
+        if twist:
+            return ops.out(ops.stack((*v, *w)), 1)
+        e = skew_entries(x, y, z)
+        return ops.out(
+            ops.assemble((*e[0:3], v[0], *e[3:6], v[1], *e[6:9], v[2], *(0.0,) * 4), 4), 2
+        )
+    if twist:
+        return ops.out(ops.stack(w), 1)
+    return ops.out(ops.assemble(skew_entries(*w), 3), 2)
+
+
+@dispatch(_x_trlog)
 @blockwise((2,))
 def trlog(
     T: object, twist: bool = False, *, check: bool = True, atol: float | None = None

@@ -26,16 +26,20 @@ import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
 from ._ops import (
+    GenericOps,
     as_points,
     assemble,
     blockwise,
+    cols,
+    dispatch,
+    generic_in,
     scaled,
     single_entries,
     single_vector,
     stack_last,
 )
 from .euler import fast_ok, rotation_in
-from .rotations import hom_entries
+from .rotations import generic_rotation_in, hom_entries
 
 __all__ = [
     "q2r",
@@ -92,6 +96,24 @@ def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
+def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, GenericOps]:
+    """Components of ``q`` (namespace ``xp``), ``|q|²`` with zero refused, and the ops."""
+    a, ops = generic_in(q, xp, name, (4,))
+    c = cols(a, 4)
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
+    ops.refuse(n2 == 0.0, _ZERO_Q.replace("q:", f"{name}:", 1))
+    return c, ops.where(n2 == 0.0, 1.0, n2), ops
+
+
+def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
+    (w, x, y, z), n2, ops = _x_quat(xp, q)
+    e = _r_entries(w, x, y, z, 2.0 / n2)
+    if hom:
+        return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
+    return ops.out(ops.assemble(e, 3), 2)
+
+
+@dispatch(_x_q2r)
 @blockwise((1, None))
 def _q2r(q: object, hom: bool) -> FloatArray:
     c, batch, dtype = quat_in(q)
@@ -255,6 +277,29 @@ def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArr
     return _r2q(R, check, atol)
 
 
+def shepperd_select(r: Any, ops: GenericOps) -> list[Any]:
+    """Shepperd's method as one formula: the column of K with the largest diagonal entry
+    (ties to the lower index, as argmax), picked by ``where``, normalised, ``s >= 0``.
+    Its squared norm is at least 1 for any matrix, so nothing divides by a small number."""
+    d0, d1, d2, d3 = _k_diagonal(r)
+    c0 = (d0 >= d1) & (d0 >= d2) & (d0 >= d3)
+    c1 = (d1 >= d2) & (d1 >= d3)
+    c2 = d2 >= d3
+    k = [_k_column(i, r) for i in range(4)]
+    where = ops.where
+    q = [where(c0, k[0][j], where(c1, k[1][j], where(c2, k[2][j], k[3][j]))) for j in range(4)]
+    f = where(q[0] >= 0.0, 1.0, -1.0) / ops.sqrt(
+        q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
+    )
+    return [e * f for e in q]
+
+
+def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
+    r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
+    return ops.out(ops.stack(shepperd_select(r, ops)), 1)
+
+
+@dispatch(_x_r2q)
 @blockwise((2, None, None))
 def _r2q(R: object, check: object, atol: object) -> FloatArray:
     r, batch, dtype, _ = rotation_in(R, "R", check, atol)
@@ -315,6 +360,14 @@ def qqmul(q1: object, q2: object) -> FloatArray:
     return _qqmul(q1, q2)
 
 
+def _x_qqmul(xp: Any, q1: object, q2: object) -> Any:
+    a, o1 = generic_in(q1, xp, "q1", (4,))
+    b, o2 = generic_in(q2, xp, "q2", (4,))
+    o1.merge(o2)
+    return o1.out(o1.stack(_hamilton(cols(a, 4), cols(b, 4))), 1)
+
+
+@dispatch(_x_qqmul)
 @blockwise((1, 1))
 def _qqmul(q1: object, q2: object) -> FloatArray:
     p, bp, dp = quat_in(q1, "q1")
@@ -325,6 +378,13 @@ def _qqmul(q1: object, q2: object) -> FloatArray:
     return stack_last(_hamilton(p, q), batch, np.result_type(dp, dq))
 
 
+def _x_qconj(xp: Any, q: object) -> Any:
+    a, ops = generic_in(q, xp, "q", (4,))
+    w, x, y, z = cols(a, 4)
+    return ops.out(ops.stack((w, -x, -y, -z)), 1)
+
+
+@dispatch(_x_qconj)
 @blockwise((1,))
 def qconj(q: object) -> FloatArray:
     """Conjugate ``q* = (s, -v)``; the inverse rotation of a unit quaternion.
@@ -347,6 +407,15 @@ def qconj(q: object) -> FloatArray:
     return stack_last((w, -x, -y, -z), batch, dtype)
 
 
+def _x_qnorm(xp: Any, q: object) -> Any:
+    a, ops = generic_in(q, xp, "q", (4,))
+    c = cols(a, 4)
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
+    pos = n2 > 0.0
+    return ops.out(ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0), 0)
+
+
+@dispatch(_x_qnorm)
 @blockwise((1,))
 def qnorm(q: object) -> Any:
     """Norm ``|q| = sqrt(s² + x² + y² + z²)``.
@@ -379,6 +448,14 @@ def qnorm(q: object) -> Any:
         return m * np.sqrt(n2)
 
 
+def _x_qunit(xp: Any, q: object) -> Any:
+    (w, x, y, z), n2, ops = _x_quat(xp, q)
+    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
+    s = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    return ops.out(ops.stack((w * s, x * s, y * s, z * s)), 1)
+
+
+@dispatch(_x_qunit)
 @blockwise((1,))
 def qunit(q: object) -> FloatArray:
     """The unit quaternion ``q / |q|``; a quaternion already unit to rounding is returned as is.
@@ -420,6 +497,13 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
     return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
 
 
+def _x_qinv(xp: Any, q: object) -> Any:
+    (w, x, y, z), n2, ops = _x_quat(xp, q)
+    s = 1.0 / n2
+    return ops.out(ops.stack((w * s, -x * s, -y * s, -z * s)), 1)
+
+
+@dispatch(_x_qinv)
 @blockwise((1,))
 def qinv(q: object) -> FloatArray:
     """Inverse ``q⁻¹ = q* / |q|²``, so that ``q ⊗ q⁻¹ = (1, 0, 0, 0)``.
@@ -471,6 +555,14 @@ def _rotate(q: Any, v: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
+def _x_qvmul(xp: Any, q: object, v: object) -> Any:
+    qe, n2, ops = _x_quat(xp, q)
+    b, o2 = generic_in(v, xp, "v", (3,))
+    ops.merge(o2)
+    return ops.out(ops.stack(_rotate(qe, cols(b, 3), 2.0 / n2)), 1)
+
+
+@dispatch(_x_qvmul)
 @blockwise((1, 1))
 def qvmul(q: object, v: object) -> FloatArray:
     """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
@@ -516,6 +608,21 @@ def qvmul(q: object, v: object) -> FloatArray:
     return stack_last(out, batch, np.result_type(dq, dv))
 
 
+def _x_perm(xp: Any, q: object, order: tuple[int, ...]) -> Any:
+    a, ops = generic_in(q, xp, "q", (4,))
+    c = cols(a, 4)
+    return ops.out(ops.stack([c[k] for k in order]), 1)
+
+
+def _x_q2xyzw(xp: Any, q: object) -> Any:
+    return _x_perm(xp, q, (1, 2, 3, 0))
+
+
+def _x_xyzw2q(xp: Any, q: object) -> Any:
+    return _x_perm(xp, q, (3, 0, 1, 2))
+
+
+@dispatch(_x_q2xyzw)
 def q2xyzw(q: object) -> FloatArray:
     """Scalar-first ``[s, x, y, z]`` to scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen).
 
@@ -536,6 +643,7 @@ def q2xyzw(q: object) -> FloatArray:
     return as_shaped(q, "q", (4,))[..., [1, 2, 3, 0]]
 
 
+@dispatch(_x_xyzw2q)
 def xyzw2q(q: object) -> FloatArray:
     """Scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen) to scalar-first ``[s, x, y, z]``.
 

@@ -25,7 +25,7 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import assemble, blockwise, entries, stack_last
+from ._ops import GenericOps, assemble, blockwise, cols, dispatch, entries, generic_in, stack_last
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -68,6 +68,17 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     return np.array(e).reshape(3, 3)
 
 
+def _x_elementary(xp: Any, axis: str, theta: object, unit: str, hom: bool) -> Any:
+    f = unit_factor(unit)
+    ta, ops = generic_in(theta, xp, "theta", ())
+    ta = ta * f
+    e = ELEMENTARY[axis](ops.cos(ta), ops.sin(ta))
+    if hom:
+        return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
+    return ops.out(ops.assemble(e, 3), 2)
+
+
+@dispatch(_x_elementary)
 @blockwise((None, 0, None, None))
 def _elementary_batch(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     ta = as_real(theta, "theta") * unit_factor(unit)
@@ -154,6 +165,31 @@ def rotz(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("z", theta, unit, False)
 
 
+def skew_entries(x: Any, y: Any, z: Any) -> tuple[Any, ...]:
+    """The nine entries of ``[v]x`` for ``v = (x, y, z)``."""
+    return (0.0, -z, y, z, 0.0, -x, -y, x, 0.0)
+
+
+def _x_skew(xp: Any, v: object) -> Any:
+    a, ops = generic_in(v, xp, "v", (3,))
+    return ops.out(ops.assemble(skew_entries(*cols(a, 3)), 3), 2)
+
+
+def _x_vex(xp: Any, S: object) -> Any:
+    a, ops = generic_in(S, xp, "S", (3, 3))
+    return ops.out(
+        ops.stack(
+            [
+                0.5 * (a[..., 2, 1] - a[..., 1, 2]),
+                0.5 * (a[..., 0, 2] - a[..., 2, 0]),
+                0.5 * (a[..., 1, 0] - a[..., 0, 1]),
+            ]
+        ),
+        1,
+    )
+
+
+@dispatch(_x_skew)
 @blockwise((1,))
 def skew(v: object) -> FloatArray:
     """Skew-symmetric matrix of a 3-vector.
@@ -181,6 +217,7 @@ def skew(v: object) -> FloatArray:
     return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
 
 
+@dispatch(_x_vex)
 @blockwise((2,))
 def vex(S: object) -> FloatArray:
     """The 3-vector of a skew-symmetric matrix, the inverse of :func:`skew`.
@@ -416,6 +453,39 @@ def check_rotations(
         if e1 <= tol and d1 > 0.0:
             return
     raise_not_rotations(*rotation_error(R, name), tol, name, what)
+
+
+def generic_tol(ops: GenericOps, atol: object) -> float:
+    """:func:`default_atol` for the dtype of ``ops``."""
+    v = atol_value(atol)
+    if v is not None:
+        return v
+    return 1e-4 if ops.xp.finfo(ops.dtype).bits == 32 else ATOL64
+
+
+def generic_rotation_in(
+    xp: Any, R: object, name: str, check: object, atol: object
+) -> tuple[list[Any], GenericOps, Any]:
+    """:func:`~posekit.core.euler.rotation_in` for the arrays of namespace ``xp``: the nine
+    rotation entries, the ops, and the full array; ``check`` refuses non-rotations through
+    :meth:`GenericOps.refuse`."""
+    from .._checks import boolean
+
+    checked = boolean(check, "check")
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
+    a, ops = generic_in(R, xp, name, shape[-2:])
+    tol = generic_tol(ops, atol)
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    if checked:
+        err, det = _gram_det(e, ops.maximum, ops.abs)
+        what = "a rotation matrix" if shape[-1] == 3 else "a rigid transform with a rotation part"
+        ops.refuse(
+            ~((err <= tol) & (det > 0.0)),
+            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)",
+        )
+    return e, ops, a
 
 
 def rotations_ok(r: Any, tol: float) -> Any:

@@ -1,0 +1,1 @@
+"""Tests of the core on every array library (the ``xp`` fixture)."""

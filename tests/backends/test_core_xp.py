@@ -1,0 +1,222 @@
+"""Every public core function that has a generic path, on every array library of the
+``xp`` fixture: the same values as posekit on NumPy (to a few ulp), in the input's kind
+of array, dtype and device; batch == loop; round trips; value checks (eager raises, jit
+puts NaN); mixing libraries; a gradient smoke test."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from typing import Any
+
+import numpy as np
+import pytest
+
+import posekit as pk
+
+RNG = np.random.default_rng(11)
+N = 5
+
+
+def _rotations(n: int = N) -> np.ndarray:
+    w = RNG.normal(size=(n, 3))
+    w[0] = 0.0  # the identity
+    w[1] = [np.pi, 0.0, 0.0]  # 180 degrees
+    return pk.trexp(w)
+
+
+def _quats(n: int = N) -> np.ndarray:
+    q = RNG.normal(size=(n, 4))
+    q[0] = [1.0, 0.0, 0.0, 0.0]
+    return q
+
+
+def _transforms(n: int = N) -> np.ndarray:
+    return pk.trexp(RNG.normal(size=(n, 6)))
+
+
+#: function name -> (function, NumPy inputs, keyword arguments)
+CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
+    "rotx": (pk.rotx, (RNG.normal(size=N),), {}),
+    "roty": (pk.roty, (RNG.normal(size=N),), {}),
+    "rotz-deg": (pk.rotz, (RNG.normal(size=N) * 90,), {"unit": "deg"}),
+    "skew": (pk.skew, (RNG.normal(size=(N, 3)),), {}),
+    "vex": (pk.vex, (pk.skew(RNG.normal(size=(N, 3))),), {}),
+    "q2r": (pk.q2r, (_quats(),), {}),
+    "q2tr": (pk.q2tr, (_quats(),), {}),
+    "r2q": (pk.r2q, (_rotations(),), {}),
+    "r2q-T": (pk.r2q, (_transforms(),), {}),
+    "qqmul": (pk.qqmul, (_quats(), _quats()), {}),
+    "qqmul-broadcast": (pk.qqmul, (_quats(1)[0], _quats()), {}),
+    "qconj": (pk.qconj, (_quats(),), {}),
+    "qnorm": (pk.qnorm, (_quats(),), {}),
+    "qunit": (pk.qunit, (_quats(),), {}),
+    "qinv": (pk.qinv, (_quats(),), {}),
+    "qvmul": (pk.qvmul, (_quats(), RNG.normal(size=(N, 3))), {}),
+    "q2xyzw": (pk.q2xyzw, (_quats(),), {}),
+    "xyzw2q": (pk.xyzw2q, (_quats(),), {}),
+    "trexp-w": (pk.trexp, (np.vstack([np.zeros(3), RNG.normal(size=(N, 3))]),), {}),
+    "trexp-xi": (pk.trexp, (np.vstack([np.zeros(6), RNG.normal(size=(N, 6))]),), {}),
+    "trexp-skew": (pk.trexp, (pk.skew(RNG.normal(size=(N, 3))),), {}),
+    "trexp-se3": (pk.trexp, (pk.skewa(RNG.normal(size=(N, 6))),), {}),
+    "trlog-R": (pk.trlog, (_rotations(),), {}),
+    "trlog-R-twist": (pk.trlog, (_rotations(),), {"twist": True}),
+    "trlog-T": (pk.trlog, (_transforms(),), {}),
+    "trlog-T-twist": (pk.trlog, (_transforms(),), {"twist": True}),
+}
+
+
+def _tol(xp: Any) -> dict[str, float]:
+    return {"rtol": 1e-5, "atol": 2e-6} if xp.np_dtype == np.float32 else {"rtol": 0, "atol": 1e-14}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_same_as_numpy(xp: Any, case: str) -> None:
+    """The backend's result, in its own kind of array, equals posekit's NumPy result."""
+    f, args, kw = CASES[case]
+    ref = f(*(a.astype(xp.np_dtype) for a in args), **kw)
+    got = xp.numpy(xp.call(f, *(xp.asarray(a) for a in args), **kw))
+    assert got.shape == np.shape(ref)
+    np.testing.assert_allclose(got, ref, **_tol(xp))
+
+
+@pytest.mark.parametrize("case", ["q2r", "r2q", "qqmul", "trexp-xi", "trlog-T-twist", "rotx"])
+def test_batch_equals_loop(xp: Any, case: str) -> None:
+    f, args, kw = CASES[case]
+    whole = xp.numpy(xp.call(f, *(xp.asarray(a) for a in args), **kw))
+    for i in range(N):
+        one = xp.numpy(xp.call(f, *(xp.asarray(a[i]) for a in args), **kw))
+        if xp.name.startswith("jax"):  # XLA may fuse a batch and one pose differently (FMA)
+            np.testing.assert_allclose(one, whole[i], rtol=0, atol=1e-15)
+        else:
+            np.testing.assert_array_equal(one, whole[i])
+
+
+def test_round_trips(xp: Any) -> None:
+    R = xp.asarray(_rotations())
+    tol = 1e-5 if xp.np_dtype == np.float32 else 1e-14
+    np.testing.assert_allclose(xp.numpy(xp.call(pk.q2r, xp.call(pk.r2q, R))), xp.numpy(R), atol=tol)
+    w = xp.asarray(RNG.uniform(-1.0, 1.0, size=(N, 6)))  # |ω| < π: log(exp(ξ)) = ξ
+    back = xp.call(pk.trlog, xp.call(pk.trexp, w), twist=True)
+    np.testing.assert_allclose(xp.numpy(back), xp.numpy(w), atol=10 * tol)
+
+
+def _not_rotation() -> np.ndarray:
+    R = _rotations(4)
+    R[1] = np.diag([1.0, 1.0, -1.0])  # a reflection
+    return R
+
+
+@pytest.mark.parametrize("f", [pk.r2q, pk.trlog])
+def test_value_checks(xp: Any, f: Any) -> None:
+    """Eager: a non-rotation is a ValueError with its batch index; under jit: NaN in that
+    pose only; check=False: no test."""
+    R = xp.asarray(_not_rotation())
+    if not xp.jit:
+        with pytest.raises(
+            ValueError, match=r"[RT]: expected a rotation matrix.*batch index \(1,\)"
+        ):
+            f(R)
+    else:
+        out = xp.numpy(xp.call(f, R))
+        assert np.isnan(out[1]).all()
+        assert np.isfinite(out[[0, 2, 3]]).all()
+    assert np.isfinite(xp.numpy(xp.call(f, R, check=False))).all()
+
+
+def test_nonfinite_and_shapes(xp: Any) -> None:
+    q = _quats()
+    q[2, 1] = np.nan
+    if xp.jit:
+        out = xp.numpy(xp.call(pk.q2r, xp.asarray(q)))
+        assert np.isnan(out[2]).all()
+        assert np.isfinite(out[[0, 1, 3, 4]]).all()
+    else:
+        with pytest.raises(ValueError, match=r"q: expected finite numbers.*\(2"):
+            pk.q2r(xp.asarray(q))
+    with pytest.raises(ValueError, match=r"q: expected shape \(\.\.\., 4\), got shape \(5, 3\)"):
+        xp.call(pk.q2r, xp.asarray(_quats()[:, :3]))
+    with pytest.raises(ValueError, match=r"x: expected shape \(\.\.\., 3\), \(\.\.\., 6\)"):
+        xp.call(pk.trexp, xp.asarray(_quats()))
+
+
+def test_zero_quaternion(xp: Any) -> None:
+    q = _quats()
+    q[3] = 0.0
+    if xp.jit:
+        assert np.isnan(xp.numpy(xp.call(pk.qunit, xp.asarray(q)))[3]).all()
+    else:
+        with pytest.raises(ValueError, match=r"q: expected a non-zero quaternion.*\(3,\)"):
+            pk.qunit(xp.asarray(q))
+
+
+def test_mixing_libraries_is_a_type_error() -> None:
+    torch = pytest.importorskip("torch")
+    jnp = pytest.importorskip("jax.numpy")
+    pytest.importorskip("array_api_compat")
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    with pytest.raises(TypeError, match="mix of jax and torch"):
+        pk.qqmul(torch.asarray(q), jnp.asarray(q))
+    with pytest.raises(TypeError, match="mix of numpy and torch"):
+        pk.qqmul(q, torch.asarray(q))
+    # Python numbers and sequences beside an array take its library
+    assert isinstance(pk.qqmul([1.0, 0.0, 0.0, 0.0], torch.asarray(q)), torch.Tensor)
+
+
+def test_no_backend_imported_by_numpy_use() -> None:
+    code = (
+        "import sys, numpy as np, posekit as pk; pk.r2q(np.eye(3)); pk.trexp(np.ones((9, 6))); "
+        "pk.qqmul([1, 0, 0, 0], np.ones((3, 4))); "
+        "bad = [m for m in ('torch', 'jax', 'cupy', 'dask', 'array_api_compat', "
+        "'array_api_strict') if m in sys.modules]; assert not bad, bad"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+# -- gradients: a smoke test (the full gradient suite comes later) ----------------------
+
+_POINTS = {
+    "generic": np.array([0.3, -0.2, 0.5]),
+    "identity": np.zeros(3),
+    "near-identity": np.array([1e-9, 0.0, 0.0]),
+    "pi": np.array([np.pi, 0.0, 0.0]),
+}
+
+
+def _chains(pk_: Any) -> dict[str, Any]:
+    return {
+        "trexp": lambda w: pk_.trexp(w),
+        "trlog(trexp)": lambda w: pk_.trlog(pk_.trexp(w), twist=True),
+        "q2r(r2q(trexp))": lambda w: pk_.q2r(pk_.r2q(pk_.trexp(w))),
+    }
+
+
+@pytest.mark.parametrize("point", _POINTS)
+def test_torch_gradients_finite(point: str) -> None:
+    torch = pytest.importorskip("torch")
+    pytest.importorskip("array_api_compat")
+    for name, f in _chains(pk).items():
+        w = torch.tensor(_POINTS[point], dtype=torch.float64, requires_grad=True)
+        (g,) = torch.autograd.grad(f(w).sum(), w)
+        assert torch.isfinite(g).all(), (name, g)
+    w = torch.tensor(_POINTS[point], dtype=torch.float64, requires_grad=True)
+    if point != "pi":  # log(exp(w)) = w away from pi: the Jacobian is the identity
+        (jac,) = [torch.autograd.functional.jacobian(_chains(pk)["trlog(trexp)"], w)]
+        np.testing.assert_allclose(jac.numpy(), np.eye(3), atol=1e-12)
+
+
+@pytest.mark.parametrize("point", _POINTS)
+def test_jax_gradients_finite(point: str) -> None:
+    jax = pytest.importorskip("jax")
+    pytest.importorskip("array_api_compat")
+    jax.config.update("jax_enable_x64", True)
+    import jax.numpy as jnp
+
+    for name, f in _chains(pk).items():
+        w = jnp.asarray(_POINTS[point])
+        grad = jax.grad(lambda v, f=f: f(v).sum())
+        for g in (grad(w), jax.jit(grad)(w)):
+            assert bool(jnp.isfinite(g).all()), (name, g)
+    if point != "pi":
+        jac = jax.jacfwd(_chains(pk)["trlog(trexp)"])(jnp.asarray(_POINTS[point]))
+        np.testing.assert_allclose(np.asarray(jac), np.eye(3), atol=1e-12)
