@@ -63,11 +63,44 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "trlog-R-twist": (pk.trlog, (_rotations(),), {"twist": True}),
     "trlog-T": (pk.trlog, (_transforms(),), {}),
     "trlog-T-twist": (pk.trlog, (_transforms(),), {"twist": True}),
+    "trotx": (pk.trotx, (RNG.normal(size=N),), {}),
+    "troty": (pk.troty, (RNG.normal(size=N),), {}),
+    "trotz": (pk.trotz, (RNG.normal(size=N),), {}),
+    "transl-t": (pk.transl, (RNG.normal(size=(N, 3)),), {}),
+    "transl-xyz": (pk.transl, tuple(RNG.normal(size=(3, N))), {}),
+    "transl-T": (pk.transl, (_transforms(),), {}),
+    "r2t": (pk.r2t, (_rotations(),), {}),
+    "t2r": (pk.t2r, (_transforms(),), {}),
+    "rt2tr": (pk.rt2tr, (_rotations(), RNG.normal(size=(N, 3))), {}),
+    "trinv": (pk.trinv, (_transforms(),), {}),
+    "homtrans": (pk.homtrans, (_transforms(), RNG.normal(size=(N, 3))), {}),
+    "homtrans-one-T": (pk.homtrans, (_transforms(1)[0], RNG.normal(size=(N, 3))), {}),
+    "homtrans-R": (pk.homtrans, (_rotations(), RNG.normal(size=(N, 3))), {}),
+    "angvec2r": (pk.angvec2r, (RNG.normal(size=N), RNG.normal(size=(N, 3))), {}),
+    "angvec2tr-deg": (
+        pk.angvec2tr,
+        (RNG.normal(size=N) * 90, RNG.normal(size=(N, 3))),
+        {"unit": "deg"},
+    ),
+    "angvec2r-zero": (pk.angvec2r, (np.zeros(N), np.zeros((N, 3))), {}),
+    "oa2r": (pk.oa2r, (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3))), {}),
+    "oa2tr": (pk.oa2tr, (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3))), {}),
+}
+
+#: functions returning a tuple of arrays
+TUPLES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
+    "tr2rt": (pk.tr2rt, (_transforms(),), {}),
+    "tr2angvec": (pk.tr2angvec, (_rotations(),), {}),
+    "tr2angvec-deg": (pk.tr2angvec, (_rotations(),), {"unit": "deg"}),
 }
 
 
 def _tol(xp: Any) -> dict[str, float]:
-    return {"rtol": 1e-5, "atol": 2e-6} if xp.np_dtype == np.float32 else {"rtol": 0, "atol": 1e-14}
+    return (
+        {"rtol": 1e-5, "atol": 2e-6}
+        if xp.np_dtype == np.float32
+        else {"rtol": 1e-15, "atol": 1e-14}
+    )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -78,6 +111,16 @@ def test_same_as_numpy(xp: Any, case: str) -> None:
     got = xp.numpy(xp.call(f, *(xp.asarray(a) for a in args), **kw))
     assert got.shape == np.shape(ref)
     np.testing.assert_allclose(got, ref, **_tol(xp))
+
+
+@pytest.mark.parametrize("case", TUPLES)
+def test_tuples_same_as_numpy(xp: Any, case: str) -> None:
+    f, args, kw = TUPLES[case]
+    refs = f(*(a.astype(xp.np_dtype) for a in args), **kw)
+    gots = xp.call(f, *(xp.asarray(a) for a in args), **kw)
+    assert len(gots) == len(refs)
+    for got, ref in zip(gots, refs, strict=True):
+        np.testing.assert_allclose(xp.numpy(got), ref, **_tol(xp))
 
 
 @pytest.mark.parametrize("case", ["q2r", "r2q", "qqmul", "trexp-xi", "trlog-T-twist", "rotx"])

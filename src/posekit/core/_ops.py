@@ -426,6 +426,13 @@ class GenericOps:
         s = self.stack(entries)
         return self.xp.reshape(s, (*s.shape[:-1], n, n))
 
+    def matrix(self, e: Sequence[Any], hom: bool) -> Any:
+        """Nine rotation entries as ``(..., 3, 3)``, or with ``hom`` as ``(..., 4, 4)``
+        with zero translation, NaN where a traced check refused (:meth:`out`)."""
+        if hom:
+            e = (*e[0:3], 0.0, *e[3:6], 0.0, *e[6:9], 0.0, 0.0, 0.0, 0.0, 1.0)
+        return self.out(self.assemble(e, 4 if hom else 3), 2)
+
     def refuse(self, bad: Any, message: str) -> None:
         """A failed value check: ``ValueError`` (with the first batch index) on an eager
         array; under tracing, ``bad`` is kept so that :meth:`out` puts NaN there."""

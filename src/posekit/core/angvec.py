@@ -30,9 +30,19 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import blockwise, scaled, single_entries, single_vector, stack_last
+from ._ops import (
+    blockwise,
+    cols,
+    dispatch,
+    generic_in,
+    scaled,
+    single_entries,
+    single_vector,
+    stack_last,
+)
 from .euler import fast_ok, matrix_out
-from .quaternions import _shepperd_single, shepperd
+from .quaternions import _shepperd_single, shepperd, shepperd_select
+from .rotations import generic_rotation_in
 
 __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
 
@@ -90,6 +100,30 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     return matrix_out(r, batch, np.result_type(ta, va), hom)
 
 
+def _x_angvec(xp: Any, theta: object, v: object, unit: str = "rad", hom: bool = False) -> Any:
+    f = unit_factor(unit)
+    t, ops = generic_in(theta, xp, "theta", ())
+    va, o2 = generic_in(v, xp, "v", (3,))
+    ops.merge(o2)
+    t = t * f
+    c = cols(va, 3)
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    zero = n2 == 0.0
+    ops.refuse(zero & (t != 0.0), _ZERO_AXIS)
+    n = ops.sqrt(ops.where(zero, 1.0, n2))  # the double where: no 0/0 at a zero axis
+    sh = ops.sin(0.5 * t)
+    return ops.matrix(rodrigues(ops.sin(t), 2.0 * sh * sh, *(e / n for e in c)), hom)
+
+
+def _x_angvec2r(xp: Any, theta: object, v: object, unit: str = "rad") -> Any:
+    return _x_angvec(xp, theta, v, unit, False)
+
+
+def _x_angvec2tr(xp: Any, theta: object, v: object, unit: str = "rad") -> Any:
+    return _x_angvec(xp, theta, v, unit, True)
+
+
+@dispatch(_x_angvec2r)
 @blockwise((0, 1))
 def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Rotation by ``theta`` about the axis ``v`` (Rodrigues' formula).
@@ -123,6 +157,7 @@ def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, False)
 
 
+@dispatch(_x_angvec2tr)
 @blockwise((0, 1))
 def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[angvec2r(θ, v), 0], [0, 1]]``.
@@ -191,6 +226,21 @@ def tr2angvec(
     return _tr2angvec(R, unit, check, atol)
 
 
+def _x_tr2angvec(
+    xp: Any, R: object, unit: str = "rad", check: object = True, atol: object = None
+) -> tuple[Any, Any]:
+    f = unit_factor(unit)
+    r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
+    w, x, y, z = shepperd_select(r, ops)
+    n2 = x * x + y * y + z * z
+    pos = n2 > 0.0  # the double where: the axis of the identity is 0, with no 0/0
+    n = ops.sqrt(ops.where(pos, n2, 1.0))
+    theta = 2.0 * ops.atan2(ops.where(pos, n, 0.0), w)
+    axis = ops.stack([ops.where(pos, e / n, 0.0) for e in (x, y, z)])
+    return ops.out(theta / f, 0), ops.out(axis, 1)
+
+
+@dispatch(_x_tr2angvec)
 @blockwise((2, None, None, None))
 def _tr2angvec(R: object, unit: str, check: object, atol: object) -> tuple[Any, FloatArray]:
     f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import as_points, assemble, blockwise, single_vector
+from ._ops import as_points, assemble, blockwise, cols, dispatch, generic_in, single_vector
 from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -104,6 +104,27 @@ def trotz(theta: object, unit: str = "rad") -> FloatArray:
 _EYE3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
+def _x_transl(xp: Any, *args: object) -> Any:
+    if len(args) == 1:
+        shape = tuple(args[0].shape)  # type: ignore[attr-defined]
+        if shape[-2:] == (4, 4):
+            a, ops = generic_in(args[0], xp, "t", (4, 4))
+            return ops.out(ops.stack([a[..., k, 3] for k in range(3)]), 1)
+        a, ops = generic_in(args[0], xp, "t", (3,))
+        t = tuple(cols(a, 3))
+    elif len(args) == 3:
+        arrays = [a for a in args if not isinstance(a, (int, float))]
+        ops = generic_in(arrays[0], xp, "x", ())[1]
+        t = tuple(
+            a if isinstance(a, (int, float)) else ops.const(generic_in(a, xp, n, ())[0])
+            for a, n in zip(args, "xyz", strict=True)
+        )
+    else:
+        raise TypeError(f"transl: expected 1 or 3 positional arguments, got {len(args)}")
+    return ops.out(ops.assemble(hom_entries(_EYE3, t), 4), 2)
+
+
+@dispatch(_x_transl)
 def transl(*args: object) -> FloatArray:
     """Pure translation ``[[I, t], [0, 1]]``, or the translation of a transform.
 
@@ -143,6 +164,53 @@ def transl(*args: object) -> FloatArray:
     return assemble(hom_entries(_EYE3, (x, y, z)), x.shape, 4, x.dtype)
 
 
+def _x_r2t(xp: Any, R: object) -> Any:
+    a, ops = generic_in(R, xp, "R", (3, 3))
+    return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], True)
+
+
+def _x_t2r(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], False)
+
+
+def _x_rt2tr(xp: Any, R: object, t: object) -> Any:
+    a, ops = generic_in(R, xp, "R", (3, 3))
+    v, o2 = generic_in(t, xp, "t", (3,))
+    ops.merge(o2)
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(cols(v, 3))), 4), 2)
+
+
+def _x_tr2rt(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    return ops.matrix(e, False), ops.out(ops.stack([a[..., k, 3] for k in range(3)]), 1)
+
+
+def _x_trinv(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    return ops.out(
+        ops.assemble(_inverse_entries([a[..., i, j] for i in range(4) for j in range(4)]), 4), 2
+    )
+
+
+def _x_homtrans(xp: Any, T: object, points: object) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {shape}")
+    a, ops = generic_in(T, xp, "T", shape[-2:])
+    p, o2 = generic_in(points, xp, "points", (3,))
+    ops.merge(o2)
+    x, y, z = cols(p, 3)
+    rows = []
+    for i in range(3):
+        v = a[..., i, 0] * x + a[..., i, 1] * y + a[..., i, 2] * z
+        rows.append(v + a[..., i, 3] if shape[-1] == 4 else v)
+    return ops.out(ops.stack(rows), 1)
+
+
+@dispatch(_x_r2t)
 def r2t(R: object) -> FloatArray:
     """Rotation matrix to homogeneous transform: ``[[R, 0], [0, 1]]``.
 
@@ -167,6 +235,7 @@ def r2t(R: object) -> FloatArray:
     return out
 
 
+@dispatch(_x_t2r)
 def t2r(T: object) -> FloatArray:
     """The rotation part of homogeneous transforms: ``T[..., :3, :3]`` (a copy).
 
@@ -187,6 +256,7 @@ def t2r(T: object) -> FloatArray:
     return as_shaped(T, "T", (4, 4))[..., :3, :3].copy()
 
 
+@dispatch(_x_rt2tr)
 def rt2tr(R: object, t: object) -> FloatArray:
     """Homogeneous transforms from rotations and translations: ``[[R, t], [0, 1]]``.
 
@@ -217,6 +287,7 @@ def rt2tr(R: object, t: object) -> FloatArray:
     return out
 
 
+@dispatch(_x_tr2rt)
 def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
     """Split homogeneous transforms into rotations and translations (copies).
 
@@ -250,6 +321,7 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
+@dispatch(_x_trinv)
 @blockwise((2,))
 def trinv(T: object) -> FloatArray:
     """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
@@ -286,6 +358,7 @@ def trinv(T: object) -> FloatArray:
     return out
 
 
+@dispatch(_x_homtrans)
 def homtrans(T: object, points: object) -> FloatArray:
     """Apply transforms (or rotations) to points given as rows.
 

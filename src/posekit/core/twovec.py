@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import blockwise, unit_rows
+from ._ops import GenericOps, blockwise, cols, dispatch, generic_in, unit_rows
 from .euler import matrix_out
 
 __all__ = ["oa2r", "oa2tr"]
@@ -51,6 +51,43 @@ def _oa(o: object, a: object, hom: bool) -> FloatArray:
     return matrix_out(e, batch, np.result_type(ov, av), hom)
 
 
+def _x_unit(ops: GenericOps, c: list[Any], name: str) -> list[Any]:
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    ops.refuse(n2 == 0.0, f"{name}: expected a non-zero vector, got a zero vector")
+    n = ops.sqrt(ops.where(n2 == 0.0, 1.0, n2))
+    return [e / n for e in c]
+
+
+def _x_oa(xp: Any, o: object, a: object, hom: bool = False) -> Any:
+    ov, ops = generic_in(o, xp, "o", (3,))
+    av, o2 = generic_in(a, xp, "a", (3,))
+    ops.merge(o2)
+    ou, ah = _x_unit(ops, cols(ov, 3), "o"), _x_unit(ops, cols(av, 3), "a")
+    n = _cross(ou, ah)
+    d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]
+    n = (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
+    n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2]
+    parallel = n2 <= PARALLEL_TOL * PARALLEL_TOL
+    ops.refuse(
+        parallel,
+        f"o and a: expected non-parallel vectors, got vectors parallel to within "
+        f"{PARALLEL_TOL:g} rad",
+    )
+    nn = ops.sqrt(ops.where(parallel, 1.0, n2))
+    n = (n[0] / nn, n[1] / nn, n[2] / nn)
+    op = _cross(ah, n)
+    return ops.matrix((n[0], op[0], ah[0], n[1], op[1], ah[1], n[2], op[2], ah[2]), hom)
+
+
+def _x_oa2r(xp: Any, o: object, a: object) -> Any:
+    return _x_oa(xp, o, a, False)
+
+
+def _x_oa2tr(xp: Any, o: object, a: object) -> Any:
+    return _x_oa(xp, o, a, True)
+
+
+@dispatch(_x_oa2r)
 @blockwise((1, 1))
 def oa2r(o: object, a: object) -> FloatArray:
     """Rotation matrix from an orientation and an approach vector: ``R = [n o' â]``.
@@ -85,6 +122,7 @@ def oa2r(o: object, a: object) -> FloatArray:
     return _oa(o, a, False)
 
 
+@dispatch(_x_oa2tr)
 @blockwise((1, 1))
 def oa2tr(o: object, a: object) -> FloatArray:
     """Homogeneous transform ``[[oa2r(o, a), 0], [0, 1]]``.
