@@ -9,7 +9,6 @@ skipped without a GPU.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -37,7 +36,14 @@ class Backend:
             return f(*args, **kwargs)
         import jax
 
-        return jax.jit(functools.partial(f, **kwargs))(*args)
+        static = {i: a for i, a in enumerate(args) if isinstance(a, str)}
+        arrays = [a for a in args if not isinstance(a, str)]
+
+        def traced(*xs: Any) -> Any:
+            it = iter(xs)
+            return f(*(static[i] if i in static else next(it) for i in range(len(args))), **kwargs)
+
+        return jax.jit(traced)(*arrays)
 
     def numpy(self, x: Any) -> np.ndarray:
         """``x`` as NumPy, after checking it is this library's array, dtype and device."""

@@ -85,6 +85,56 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "angvec2r-zero": (pk.angvec2r, (np.zeros(N), np.zeros((N, 3))), {}),
     "oa2r": (pk.oa2r, (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3))), {}),
     "oa2tr": (pk.oa2tr, (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3))), {}),
+    "eul2r": (pk.eul2r, (RNG.normal(size=(N, 3)),), {}),
+    "eul2r-abc": (pk.eul2r, tuple(RNG.normal(size=(3, N))), {}),
+    "eul2tr-deg": (pk.eul2tr, (RNG.normal(size=(N, 3)) * 60,), {"unit": "deg"}),
+    "tr2eul": (pk.tr2eul, (_rotations(),), {}),
+    "tr2eul-flip": (pk.tr2eul, (_rotations(),), {"flip": True}),
+    "tr2eul-lock": (pk.tr2eul, (pk.eul2r(RNG.normal(size=(N, 3)) * [1, 0, 1]),), {}),
+    "rpy2r": (pk.rpy2r, (RNG.normal(size=(N, 3)),), {}),
+    "rpy2r-zyx": (pk.rpy2r, (RNG.normal(size=(N, 3)),), {"order": "zyx"}),
+    "rpy2tr-deg": (pk.rpy2tr, (RNG.normal(size=(N, 3)) * 60,), {"unit": "deg"}),
+    "tr2rpy": (pk.tr2rpy, (_rotations(),), {}),
+    "tr2rpy-zyx": (pk.tr2rpy, (_rotations(),), {"order": "zyx"}),
+    "tr2rpy-lock": (
+        pk.tr2rpy,
+        (pk.rpy2r(RNG.normal(size=(N, 3)) * [1, 0, 1] + [0, 1.5707963267948966, 0]),),
+        {},
+    ),
+    **{
+        f"euler2r-{seq}": (pk.euler2r, (seq, RNG.normal(size=(N, 3))), {})
+        for seq in ("XYZ", "zyx", "ZXZ", "yxy", "XZY", "zxz")
+    },
+    "euler2tr": (pk.euler2tr, ("ZYX", RNG.normal(size=(N, 3))), {}),
+    **{
+        f"tr2euler-{seq}": (pk.tr2euler, (_rotations(), seq), {})
+        for seq in (
+            "XYZ",
+            "XZY",
+            "YXZ",
+            "YZX",
+            "ZXY",
+            "ZYX",
+            "XYX",
+            "XZX",
+            "YXY",
+            "YZY",
+            "ZXZ",
+            "ZYZ",
+            "xyz",
+            "xzy",
+            "yxz",
+            "yzx",
+            "zxy",
+            "zyx",
+            "xyx",
+            "xzx",
+            "yxy",
+            "yzy",
+            "zxz",
+            "zyz",
+        )
+    },
 }
 
 #: functions returning a tuple of arrays
@@ -93,6 +143,14 @@ TUPLES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "tr2angvec": (pk.tr2angvec, (_rotations(),), {}),
     "tr2angvec-deg": (pk.tr2angvec, (_rotations(),), {"unit": "deg"}),
 }
+
+
+def _np(a: Any, xp: Any) -> Any:
+    return a if isinstance(a, str) else a.astype(xp.np_dtype)
+
+
+def _xp(a: Any, xp: Any) -> Any:
+    return a if isinstance(a, str) else xp.asarray(a)
 
 
 def _tol(xp: Any) -> dict[str, float]:
@@ -107,8 +165,8 @@ def _tol(xp: Any) -> dict[str, float]:
 def test_same_as_numpy(xp: Any, case: str) -> None:
     """The backend's result, in its own kind of array, equals posekit's NumPy result."""
     f, args, kw = CASES[case]
-    ref = f(*(a.astype(xp.np_dtype) for a in args), **kw)
-    got = xp.numpy(xp.call(f, *(xp.asarray(a) for a in args), **kw))
+    ref = f(*(_np(a, xp) for a in args), **kw)
+    got = xp.numpy(xp.call(f, *(_xp(a, xp) for a in args), **kw))
     assert got.shape == np.shape(ref)
     np.testing.assert_allclose(got, ref, **_tol(xp))
 

@@ -45,15 +45,25 @@ from ._ops import (
     F64,
     PI,
     ArrayOps,
+    GenericOps,
     Ops,
     ScalarOps,
     assemble,
     blockwise,
+    dispatch,
     entries,
+    generic_in,
     single_entries,
     stack_last,
 )
-from .rotations import ATOL64, check_entries, default_atol, hom_entries, single_rotation_ok
+from .rotations import (
+    ATOL64,
+    check_entries,
+    default_atol,
+    generic_rotation_in,
+    hom_entries,
+    single_rotation_ok,
+)
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
 
@@ -284,6 +294,44 @@ for _t in (np.float32, np.float64):
 _TOL64 = _LOCK_TOL[np.float64]
 
 
+def x_angles_in(
+    xp: Any, args: tuple[object, ...], unit: str, names: tuple[str, str, str]
+) -> tuple[Any, Any, Any, GenericOps]:
+    """:func:`angles_in` for the arrays of namespace ``xp``: ``f(a, b, c)`` or ``f(angles)``."""
+    f = unit_factor(unit)
+    if len(args) == 1:
+        a, ops = generic_in(args[0], xp, "angles", (3,))
+        x, y, z = a[..., 0], a[..., 1], a[..., 2]
+    elif len(args) == 3:
+        first = next(a for a in args if not isinstance(a, (int, float)))
+        ops = generic_in(first, xp, names[0], ())[1]
+        x, y, z = (
+            ops.const(float(a)) if isinstance(a, (int, float)) else _x_angle(xp, a, n, ops)
+            for a, n in zip(args, names, strict=True)
+        )
+        x, y, z = xp.broadcast_arrays(x, y, z)
+    else:
+        raise TypeError(f"expected 1 or 3 positional arguments (angles), got {len(args)}")
+    return x * f, y * f, z * f, ops
+
+
+def _x_angle(xp: Any, a: object, name: str, ops: GenericOps) -> Any:
+    v, o = generic_in(a, xp, name, ())
+    ops.merge(o)
+    return v
+
+
+def x_angles_out(ops: GenericOps, a: Any, b: Any, c: Any, unit: str) -> Any:
+    """:func:`angles_out` on the generic path."""
+    g = 1.0 / unit_factor(unit)
+    return ops.out(ops.stack((a * g, b * g, c * g) if g != 1.0 else (a, b, c)), 1)
+
+
+def x_lock_tol(ops: GenericOps) -> float:
+    """:func:`lock_tol` for the dtype of ``ops``: 4 machine epsilons."""
+    return 4.0 * float(ops.xp.finfo(ops.dtype).eps)
+
+
 def lock_tol(dtype: Any) -> float:
     """Below this sine (cosine) of the middle angle a sequence is at gimbal lock."""
     return _LOCK_TOL[dtype]
@@ -327,6 +375,16 @@ def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
     return matrix_out(ZYZ.matrix(a, b, c, xp), batch, dtype, hom)
 
 
+def _x_eul2r(xp: Any, *angles: object, unit: str = "rad", hom: bool = False) -> Any:
+    a, b, c, ops = x_angles_in(xp, angles, unit, ("phi", "theta", "psi"))
+    return ops.matrix(ZYZ.matrix(a, b, c, ops), hom)
+
+
+def _x_eul2tr(xp: Any, *angles: object, unit: str = "rad") -> Any:
+    return _x_eul2r(xp, *angles, unit=unit, hom=True)
+
+
+@dispatch(_x_eul2r)
 @blockwise((1,))
 def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
@@ -352,6 +410,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, False)
 
 
+@dispatch(_x_eul2tr)
 @blockwise((1,))
 def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform from ZYZ Euler angles: ``[[Rz(φ) Ry(θ) Rz(ψ), 0], [0, 1]]``.
@@ -423,6 +482,20 @@ def tr2eul(
     return _tr2eul(R, boolean(flip, "flip"), unit, check, atol)
 
 
+def _x_tr2eul(xp: Any, R: object, flip: bool, unit: str, check: object, atol: object) -> Any:
+    unit_factor(unit)
+    r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
+    tol = x_lock_tol(ops)
+    a, b, c = _zyz_angles(r, False, tol, ops)
+    if flip:
+        moved = ops.hypot(r[2], r[5]) > tol
+        a = ops.where(moved, ops.wrap(a + PI), a)
+        c = ops.where(moved, ops.wrap(c + PI), c)
+        b = -b
+    return x_angles_out(ops, a, b, c, unit)
+
+
+@dispatch(_x_tr2eul)
 @blockwise((2, None, None, None, None))
 def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> FloatArray:
     unit_factor(unit)
@@ -448,6 +521,19 @@ def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArr
     return matrix_out(p.matrix(a, b, c, xp), batch, dtype, hom)
 
 
+def _x_euler2r(xp: Any, seq: str, *angles: object, unit: str = "rad", hom: bool = False) -> Any:
+    p, reverse = checked_plan(seq)
+    a, b, c, ops = x_angles_in(xp, angles, unit, ("a", "b", "c"))
+    if reverse:
+        a, c = c, a
+    return ops.matrix(p.matrix(a, b, c, ops), hom)
+
+
+def _x_euler2tr(xp: Any, seq: str, *angles: object, unit: str = "rad") -> Any:
+    return _x_euler2r(xp, seq, *angles, unit=unit, hom=True)
+
+
+@dispatch(_x_euler2r)
 @blockwise((None, 1))
 def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
@@ -476,6 +562,7 @@ def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, False)
 
 
+@dispatch(_x_euler2tr)
 @blockwise((None, 1))
 def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[euler2r(seq, a, b, c), 0], [0, 1]]``.
@@ -500,6 +587,19 @@ def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, True)
 
 
+def _x_tr2euler(
+    xp: Any, R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: object = None
+) -> Any:
+    p, reverse = checked_plan(seq)
+    unit_factor(unit)
+    r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
+    a, b, c = p.extract(r, reverse, x_lock_tol(ops), ops)
+    if reverse:
+        a, c = c, a
+    return x_angles_out(ops, a, b, c, unit)
+
+
+@dispatch(_x_tr2euler)
 @blockwise((2, None))
 def tr2euler(
     R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: float | None = None

@@ -13,10 +13,12 @@ ranges
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .._checks import FloatArray, unit_factor
-from ._ops import ScalarOps, blockwise, single_entries
+from ._ops import ScalarOps, blockwise, dispatch, single_entries
 from .euler import (
     _TOL64,
     XYZ,
@@ -32,7 +34,11 @@ from .euler import (
     plan,
     rotation_in,
     three_floats,
+    x_angles_in,
+    x_angles_out,
+    x_lock_tol,
 )
+from .rotations import generic_rotation_in
 
 __all__ = ["rpy2r", "rpy2tr", "tr2rpy"]
 
@@ -46,6 +52,30 @@ def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArr
     return matrix_out(e, batch, dtype, hom)
 
 
+def _x_rpy2r(
+    xp: Any, *angles: object, order: str = "xyz", unit: str = "rad", hom: bool = False
+) -> Any:
+    xyz = order_choice(order)
+    r, p, y, ops = x_angles_in(xp, angles, unit, ("roll", "pitch", "yaw"))
+    return ops.matrix(XYZ.matrix(r, p, y, ops) if xyz else _ZYX.matrix(y, p, r, ops), hom)
+
+
+def _x_rpy2tr(xp: Any, *angles: object, order: str = "xyz", unit: str = "rad") -> Any:
+    return _x_rpy2r(xp, *angles, order=order, unit=unit, hom=True)
+
+
+def _x_tr2rpy(xp: Any, R: object, xyz: bool, unit: str, check: object, atol: object) -> Any:
+    unit_factor(unit)
+    r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
+    tol = x_lock_tol(ops)
+    if xyz:
+        roll, pitch, yaw = XYZ.extract(r, False, tol, ops)
+    else:
+        yaw, pitch, roll = _ZYX.extract(r, True, tol, ops)
+    return x_angles_out(ops, roll, pitch, yaw, unit)
+
+
+@dispatch(_x_rpy2r)
 @blockwise((1,))
 def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Rotation matrix from roll, pitch and yaw.
@@ -81,6 +111,7 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     return _rpy(angles, order, unit, False)
 
 
+@dispatch(_x_rpy2tr)
 @blockwise((1,))
 def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[rpy2r(roll, pitch, yaw, order), 0], [0, 1]]``.
@@ -154,6 +185,7 @@ def tr2rpy(
     return _tr2rpy(R, xyz, unit, check, atol)
 
 
+@dispatch(_x_tr2rpy)
 @blockwise((2, None, None, None, None))
 def _tr2rpy(R: object, xyz: bool, unit: str, check: object, atol: object) -> FloatArray:
     unit_factor(unit)
