@@ -135,6 +135,20 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
             "zyz",
         )
     },
+    "qslerp": (pk.qslerp, (_quats(), _quats(), RNG.uniform(size=N)), {}),
+    "qslerp-same": (
+        pk.qslerp,
+        (_quats()[[0, 0, 2, 2, 4]], _quats()[[0, 0, 2, 2, 4]] * 1, RNG.uniform(size=N)),
+        {},
+    ),
+    "qslerp-longest": (pk.qslerp, (_quats(), _quats(), RNG.uniform(size=N)), {"shortest": False}),
+    "trinterp": (
+        pk.trinterp,
+        (_transforms(), _transforms(), np.array([0.0, 1.0, 0.3, 0.5, 0.9])),
+        {},
+    ),
+    "trinterp-R": (pk.trinterp, (_rotations(), _rotations(), RNG.uniform(size=N)), {}),
+    "trinterp-from-I": (pk.trinterp, (_transforms(), RNG.uniform(size=N)), {}),
 }
 
 #: functions returning a tuple of arrays

@@ -27,9 +27,27 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, broadcast_shapes, fast_float, raise_where
-from ._ops import F64, ArrayOps, Ops, ScalarOps, assemble
-from .quaternions import _r_entries, _shepperd_single, q2r, r2q, unit_quaternion
-from .rotations import check_poses, hom_entries, single_pose_ok
+from ._ops import (
+    F64,
+    PI,
+    ArrayOps,
+    GenericOps,
+    Ops,
+    ScalarOps,
+    assemble,
+    dispatch,
+    generic_in,
+)
+from .quaternions import (
+    _r_entries,
+    _shepperd_single,
+    _x_quat,
+    q2r,
+    r2q,
+    shepperd_select,
+    unit_quaternion,
+)
+from .rotations import check_poses, generic_rotation_in, generic_tol, hom_entries, single_pose_ok
 
 __all__ = ["qslerp", "trinterp"]
 
@@ -79,6 +97,54 @@ def _flat(T: object) -> list[float] | None:
     return None
 
 
+def _x_unit(xp: Any, q: object, name: str) -> tuple[list[Any], GenericOps]:
+    c, n2, ops = _x_quat(xp, q, name)
+    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
+    f = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    return [e * f for e in c], ops
+
+
+def _safe_norm(ops: GenericOps, n2: Any) -> Any:
+    """``sqrt(n2)`` with the double where at 0 (a finite gradient there)."""
+    pos = n2 > 0.0
+    return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+
+
+def slerp_components(
+    a: list[Any], b: list[Any], t: Any, ops: GenericOps, shortest: bool
+) -> list[Any]:
+    """:func:`qslerp` on quaternion components, the one formula of the generic path."""
+    if shortest:
+        sign = ops.where(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0, -1.0, 1.0)
+        b = [sign * e for e in b]
+    dm = _safe_norm(ops, sum((x - y) * (x - y) for x, y in zip(a, b, strict=True)))
+    dp = _safe_norm(ops, sum((x + y) * (x + y) for x, y in zip(a, b, strict=True)))
+    omega = 2.0 * ops.atan2(dm, dp)
+    if not shortest:
+        ops.refuse(
+            omega >= PI, "q0 and q1: antipodal with shortest=False, the path is undetermined"
+        )
+    w0, w1 = _weights(omega, t, ops)
+    return [w0 * x + w1 * y for x, y in zip(a, b, strict=True)]
+
+
+def _x_qslerp(xp: Any, q0: object, q1: object, s: object, shortest: bool = True) -> Any:
+    a, ops = _x_unit(xp, q0, "q0")
+    b, o1 = _x_unit(xp, q1, "q1")
+    ops.merge(o1)
+    t = _x_fraction(xp, s, ops)
+    return ops.out(ops.stack(slerp_components(a, b, t, ops, bool(shortest))), 1)
+
+
+def _x_fraction(xp: Any, s: object, ops: GenericOps) -> Any:
+    if isinstance(s, (int, float)):
+        return ops.const(float(s))
+    t, o = generic_in(s, xp, "s", ())
+    ops.merge(o)
+    return t
+
+
+@dispatch(_x_qslerp)
 def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArray:
     """Spherical linear interpolation between unit quaternions.
 
@@ -129,6 +195,46 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
     return np.broadcast_to(out, (*batch, 4)).copy()
 
 
+def _x_pose(xp: Any, T: object, name: str) -> tuple[list[Any], GenericOps, Any]:
+    r, ops, a = generic_rotation_in(xp, T, name, True, None)
+    if a.shape[-1] == 4:
+        dev = [ops.abs(a[..., 3, k] - (0.0, 0.0, 0.0, 1.0)[k]) for k in range(4)]
+        worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
+        tol = generic_tol(ops, None)
+        ops.refuse(worst > tol, f"{name}: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+    return r, ops, a
+
+
+def _x_trinterp(xp: Any, T0: object, T1: object, s: object = None) -> Any:
+    if s is None:
+        T0, T1, s = None, T0, T1
+    r1, ops, a1 = _x_pose(xp, T1, "T" if T0 is None else "T1")
+    n = a1.shape[-1]
+    if T0 is None:
+        a0 = xp.eye(n, dtype=ops.dtype, device=ops.device)
+        r0 = [a0[i, j] for i in range(3) for j in range(3)]
+    else:
+        r0, o0, a0 = _x_pose(xp, T0, "T0")
+        ops.merge(o0)
+        if a0.shape[-1] != n:
+            raise ValueError(
+                "T0, T1: expected both of shape (..., 4, 4) or both (..., 3, 3), got shapes "
+                f"{tuple(a0.shape)} and {tuple(a1.shape)}"
+            )
+    t = _x_fraction(xp, s, ops)
+    q = slerp_components(shepperd_select(r0, ops), shepperd_select(r1, ops), t, ops, True)
+    w, x, y, z = q
+    e = _r_entries(w, x, y, z, 2.0 / (w * w + x * x + y * y + z * z))
+    if n == 4:
+        p = tuple((1.0 - t) * a0[..., k, 3] + t * a1[..., k, 3] for k in range(3))
+        e = hom_entries(e, p)
+    out = ops.assemble(e, n)
+    mask = xp.reshape(t, (*t.shape, 1, 1))
+    out = ops.where(mask == 0.0, a0, out)  # the end points exactly
+    return ops.out(ops.where(mask == 1.0, a1, out), 2)
+
+
+@dispatch(_x_trinterp)
 def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     """Interpolate poses: rotation by slerp, translation linearly.
 
