@@ -5,6 +5,21 @@ Every public function turns its array arguments into floating NumPy arrays throu
 style of message: the argument's name, what was expected and what was given.
 
 Floating inputs keep their precision (float32 stays float32); integers become float64.
+
+Other array libraries (torch, JAX, CuPy, any array-API array) are validated in two tiers
+by the generic path (:func:`posekit.core._ops.generic_in` and
+:meth:`posekit.core._ops.GenericOps.refuse`):
+
+- *Static* checks, always and everywhere, traced or not: the dtype (real floating;
+  integers become float64; booleans and complex numbers are a ``TypeError``), the
+  trailing shape and the options (``ValueError`` / ``TypeError`` as on NumPy).
+- *Value* checks (finite entries, "is a rotation", "is a rigid transform", non-zero
+  quaternions and axes): on an eager array (torch, eager JAX, array-api-strict, CuPy)
+  a failure raises ``ValueError`` with the first offending batch index, as on NumPy.
+  Under tracing (``jax.jit``, ``torch.compile``; the values are unknown) the rule is:
+  **the outputs of the offending poses are NaN** (every entry of them), the other poses'
+  outputs are unaffected, and nothing raises (scipy's array-API mode does the same).
+  ``check=False`` skips the rotation test (not the static checks), on every path.
 """
 
 from __future__ import annotations

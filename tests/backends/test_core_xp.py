@@ -149,6 +149,19 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     ),
     "trinterp-R": (pk.trinterp, (_rotations(), _rotations(), RNG.uniform(size=N)), {}),
     "trinterp-from-I": (pk.trinterp, (_transforms(), RNG.uniform(size=N)), {}),
+    "skewa": (pk.skewa, (RNG.normal(size=(N, 6)),), {}),
+    "vexa": (pk.vexa, (pk.skewa(RNG.normal(size=(N, 6))),), {}),
+    "angdist": (pk.angdist, (_rotations(), _rotations()), {}),
+    "angdist-same": (
+        pk.angdist,
+        (_rotations()[[0, 1, 1, 2, 3]], _rotations()[[0, 1, 1, 2, 3]] * 1),
+        {},
+    ),
+    "angdist-T-deg": (pk.angdist, (_transforms(), _rotations()), {"unit": "deg"}),
+    "angdiff": (pk.angdiff, (RNG.normal(size=N) * 10, RNG.normal(size=N) * 10), {}),
+    "angdiff-deg": (pk.angdiff, (RNG.normal(size=N) * 500,), {"unit": "deg"}),
+    "tr2adjoint": (pk.tr2adjoint, (_transforms(),), {}),
+    "tr2adjoint-R": (pk.tr2adjoint, (_rotations(),), {}),
 }
 
 #: functions returning a tuple of arrays
@@ -214,6 +227,15 @@ def test_round_trips(xp: Any) -> None:
     w = xp.asarray(RNG.uniform(-1.0, 1.0, size=(N, 6)))  # |ω| < π: log(exp(ξ)) = ξ
     back = xp.call(pk.trlog, xp.call(pk.trexp, w), twist=True)
     np.testing.assert_allclose(xp.numpy(back), xp.numpy(w), atol=10 * tol)
+
+
+def test_isrot(xp: Any) -> None:
+    R = _not_rotation()
+    R[2] *= 1.01
+    got = xp.call(pk.isrot, xp.asarray(R))
+    assert not isinstance(got, np.ndarray) or xp.name == "numpy"
+    np.testing.assert_array_equal(np.asarray(got), pk.isrot(R))
+    assert not bool(xp.call(pk.isrot, xp.asarray(np.eye(4))))
 
 
 def _not_rotation() -> np.ndarray:

@@ -30,10 +30,10 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, Ops, ScalarOps
+from ._ops import ArrayOps, Ops, ScalarOps, dispatch, generic_in
 from .angvec import tr2angvec
-from .quaternions import q2r, qunit, r2q
-from .rotations import check_poses, check_rotations
+from .quaternions import q2r, qunit, r2q, shepperd_select
+from .rotations import check_poses, check_rotations, generic_rotation_in
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
@@ -188,6 +188,33 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     return out
 
 
+def _x_angdist(xp: Any, A: object, B: object, unit: str = "rad") -> Any:
+    f = unit_factor(unit)
+    a, ops, _ = generic_rotation_in(xp, A, "A", True, None)
+    b, o2, _ = generic_rotation_in(xp, B, "B", True, None)
+    ops.merge(o2)
+    # the entries of Aᵀ B, then the angle of its quaternion (exact near 0 and near π)
+    rel = [sum(a[3 * k + i] * b[3 * k + j] for k in range(3)) for i in range(3) for j in range(3)]
+    w, x, y, z = shepperd_select(rel, ops)
+    n2 = x * x + y * y + z * z
+    pos = n2 > 0.0
+    n = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+    return ops.out(2.0 * ops.atan2(n, w) / f, 0)
+
+
+def _x_angdiff(xp: Any, a: object, b: object = 0.0, unit: str = "rad") -> Any:
+    half = math.pi if unit == "rad" else math.pi / unit_factor(unit)
+    arrays = [x for x in (a, b) if not isinstance(x, (int, float))]
+    ops = generic_in(arrays[0], xp, "a" if arrays[0] is a else "b", ())[1]
+    ta = ops.const(float(a)) if isinstance(a, (int, float)) else generic_in(a, xp, "a", ())[0]
+    tb = ops.const(float(b)) if isinstance(b, (int, float)) else generic_in(b, xp, "b", ())[0]
+    period = 2.0 * half
+    d = xp.remainder(ta, period) - xp.remainder(tb, period)  # exact reductions
+    d = ops.where(d <= -half, d + period, d)
+    return ops.out(ops.where(d > half, d - period, d), 0)
+
+
+@dispatch(_x_angdist)
 def angdist(A: object, B: object, unit: str = "rad") -> Any:
     """Geodesic distance between rotations: the angle of ``Aᵀ B``, in ``[0, π]``.
 
@@ -219,6 +246,7 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     return tr2angvec(rel, unit=unit, check=False)[0]
 
 
+@dispatch(_x_angdiff)
 def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     """Angle difference ``a - b`` wrapped into ``(-π, π]`` (or ``(-180, 180]`` degrees).
 

@@ -429,6 +429,23 @@ def trlog(
 # -- adjoint and Jacobians ---------------------------------------------------------
 
 
+def _x_tr2adjoint(xp: Any, T: object) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if shape[-2:] == (3, 3):
+        a, ops = generic_in(T, xp, "T", (3, 3))
+        return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], False)
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    r = [[a[..., i, j] for j in range(3)] for i in range(3)]
+    s = skew_entries(a[..., 0, 3], a[..., 1, 3], a[..., 2, 3])
+    tr = [[sum(s[3 * i + k] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    e = [
+        *(x for i in range(3) for x in (*r[i], *tr[i])),
+        *(x for i in range(3) for x in (0.0, 0.0, 0.0, *r[i])),
+    ]
+    return ops.out(ops.assemble(e, 6), 2)
+
+
+@dispatch(_x_tr2adjoint)
 def tr2adjoint(T: object) -> FloatArray:
     """Adjoint of SE(3) (6x6) or SO(3) (3x3), for twists ordered ``(v, ω)``.
 

@@ -252,6 +252,20 @@ def vex(S: object) -> FloatArray:
     )
 
 
+def _x_skewa(xp: Any, x: object) -> Any:
+    a, ops = generic_in(x, xp, "x", (6,))
+    v1, v2, v3, w1, w2, w3 = cols(a, 6)
+    e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
+    return ops.out(ops.assemble(e, 4), 2)
+
+
+def _x_vexa(xp: Any, X: object) -> Any:
+    a, ops = generic_in(X, xp, "X", (4, 4))
+    w = (a[..., 2, 1] - a[..., 1, 2], a[..., 0, 2] - a[..., 2, 0], a[..., 1, 0] - a[..., 0, 1])
+    return ops.out(ops.stack([*(a[..., k, 3] for k in range(3)), *(0.5 * e for e in w)]), 1)
+
+
+@dispatch(_x_skewa)
 def skewa(x: object) -> FloatArray:
     """The se(3) matrix of a 6-vector (twist) ``(v, ω)``.
 
@@ -279,6 +293,7 @@ def skewa(x: object) -> FloatArray:
     return assemble(e, a.shape[:-1], 4, a.dtype)
 
 
+@dispatch(_x_vexa)
 def vexa(X: object) -> FloatArray:
     """The 6-vector ``(v, ω)`` of an se(3) matrix, the inverse of :func:`skewa`.
 
@@ -560,6 +575,17 @@ def single_pose_ok(e: list[float]) -> bool:
     return bottom <= ATOL64 and single_rotation_ok(r, ATOL64)
 
 
+def _x_isrot(xp: Any, R: object, atol: float | None = None) -> Any:
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] != (3, 3):
+        return xp.zeros(shape[:-2] if len(shape) >= 2 else (), dtype=xp.bool)
+    a, ops = generic_in(R, xp, "R", (3, 3), finite=False)
+    tol = generic_tol(ops, atol)
+    err, det = _gram_det([a[..., i, j] for i in range(3) for j in range(3)], ops.maximum, ops.abs)
+    return (err <= tol) & (det > 0.0)
+
+
+@dispatch(_x_isrot)
 def isrot(R: object, atol: float | None = None) -> Any:
     """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
 
