@@ -162,6 +162,16 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "angdiff-deg": (pk.angdiff, (RNG.normal(size=N) * 500,), {"unit": "deg"}),
     "tr2adjoint": (pk.tr2adjoint, (_transforms(),), {}),
     "tr2adjoint-R": (pk.tr2adjoint, (_rotations(),), {}),
+    **{
+        f"{f.__name__}-{n}{'-inv' if inv else ''}": (
+            f,
+            (np.vstack([np.zeros(n), np.full(n, 1e-9), RNG.normal(size=(N, n))]),),
+            {"inv": inv},
+        )
+        for f in (pk.trjacl, pk.trjacr)
+        for n in (3, 6)
+        for inv in (False, True)
+    },
 }
 
 #: functions returning a tuple of arrays

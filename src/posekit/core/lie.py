@@ -543,6 +543,77 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     return out
 
 
+def _x_so3_jac(ops: GenericOps, u: list[Any], left: bool, inv: bool) -> Any:
+    theta = _x_norm(ops, u)
+    if inv:
+        a, b = (-0.5 if left else 0.5), _d(theta, ops)
+    else:
+        b1, b = _abc(_parts(theta, theta, ops), 1.0, ops, True)[2:]
+        a = b1 if left else -b1
+    return ops.assemble(rodrigues(a, b, *u), 3)
+
+
+def _x_norm(ops: GenericOps, u: list[Any]) -> Any:
+    """``|u|`` from its square, with the double where at 0 (a finite gradient there)."""
+    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
+    pos = n2 > 0.0
+    return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+
+
+def _x_q_matrix(ops: GenericOps, rho: list[Any], u: list[Any]) -> Any:
+    """:func:`_q_matrix` on the generic path (φ = u, not rescaled)."""
+    xp = ops.xp
+    theta = _x_norm(ops, u)
+    small, ts, rs, t2, s, h = _parts(theta, theta, ops)
+    hh = 2.0 * h * h
+    one_s = (ts - s) / ts
+    c1 = ops.where(small, _series(t2, _C), one_s / ts / rs)
+    c2 = ops.where(small, _series(t2, _C), one_s / (rs * rs))
+    c3 = ops.where(small, _series(t2, _C3), (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = ops.where(small, _series(t2, _C4), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs))
+    P, Rh = ops.assemble(skew_entries(*u), 3), ops.assemble(skew_entries(*rho), 3)
+    mm = xp.matmul
+    PR, RP = mm(P, Rh), mm(Rh, P)
+    PRP = mm(P, RP)
+    c1, c2, c3, c4 = (c[..., None, None] for c in (c1, c2, c3, c4))
+    return (
+        0.5 * Rh
+        + c1 * (PR + RP)
+        + c2 * PRP
+        + c3 * (mm(P, PR) + mm(RP, P) - 3.0 * PRP)
+        + c4 * (mm(PRP, P) + mm(P, PRP))
+    )
+
+
+def _x_jac(xp: Any, x: object, left: bool, inv: bool) -> Any:
+    shape = tuple(x.shape)  # type: ignore[attr-defined]
+    if len(shape) < 1 or shape[-1] not in (3, 6):
+        raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {shape}")
+    a, ops = generic_in(x, xp, "x", shape[-1:])
+    c = cols(a, shape[-1])
+    if len(c) == 3:
+        out = _x_so3_jac(ops, c, left, inv)
+    else:
+        rho, phi = (c[:3], c[3:]) if left else ([-e for e in c[:3]], [-e for e in c[3:]])
+        J = _x_so3_jac(ops, phi, True, inv)
+        Q = _x_q_matrix(ops, rho, phi)
+        upper = -xp.matmul(xp.matmul(J, Q), J) if inv else Q
+        zero = xp.zeros(J.shape, dtype=ops.dtype, device=ops.device)
+        out = xp.concat([xp.concat([J, upper], axis=-1), xp.concat([zero, J], axis=-1)], axis=-2)
+    if inv:
+        ops.refuse(~xp.all(xp.isfinite(out), axis=(-2, -1)), _SINGULAR)
+    return ops.out(out, 2)
+
+
+def _x_trjacl(xp: Any, x: object, inv: bool = False) -> Any:
+    return _x_jac(xp, x, True, bool(inv))
+
+
+def _x_trjacr(xp: Any, x: object, inv: bool = False) -> Any:
+    return _x_jac(xp, x, False, bool(inv))
+
+
+@dispatch(_x_trjacl)
 @blockwise((1,))
 def trjacl(x: object, inv: bool = False) -> FloatArray:
     """Left Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)``.
@@ -581,6 +652,7 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, True, inv)
 
 
+@dispatch(_x_trjacr)
 @blockwise((1,))
 def trjacr(x: object, inv: bool = False) -> FloatArray:
     """Right Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
