@@ -248,7 +248,9 @@ def row_norms(v: FloatArray) -> Any:
 BLOCK = 8192
 
 
-def blockwise(trails: tuple[int | None, ...]) -> Callable[[_F], _F]:
+def blockwise(
+    trails: tuple[int | None, ...], generic: Callable[..., Any] | None = None
+) -> Callable[[_F], _F]:
     """Evaluate a batched function in blocks of :data:`BLOCK` poses along one batch axis.
 
     ``trails[k]`` is the number of trailing (non-batch) dimensions of positional argument
@@ -258,6 +260,9 @@ def blockwise(trails: tuple[int | None, ...]) -> Callable[[_F], _F]:
     arguments, pass through unchanged, so the result is the unblocked one. An error raised
     in a block is raised again from the whole input, so its message names the right batch
     index. The loop runs over blocks, never over poses.
+
+    With ``generic``, calls with non-NumPy arrays go to ``generic(xp, *args, **kwargs)``
+    first, as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path).
     """
 
     def decorate(f: _F) -> _F:
@@ -266,6 +271,13 @@ def blockwise(trails: tuple[int | None, ...]) -> Callable[[_F], _F]:
 
         @functools.wraps(f)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
+            if generic is not None:  # as dispatch(generic), without a second wrapper
+                for a in args:
+                    if type(a) not in _NATIVE:
+                        xp = foreign(args)
+                        if xp is not None:
+                            return generic(xp, *args, **kwargs)
+                        break
             x = args[ref] if len(args) > ref else None
             if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
                 return f(*args, **kwargs)
@@ -497,6 +509,15 @@ def generic_in(
 def cols(a: Any, n: int) -> list[Any]:
     """The ``n`` components along the last axis of ``a``."""
     return [a[..., k] for k in range(n)]
+
+
+def other(*args: Any) -> Any:
+    """:func:`foreign` of ``args`` when one of them is not of a NumPy-path type, else None:
+    the test a public function makes, inline, after its single-pose fast path."""
+    for a in args:
+        if type(a) not in _NATIVE:
+            return foreign(args)
+    return None
 
 
 def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:

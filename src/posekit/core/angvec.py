@@ -33,7 +33,6 @@ from .._checks import (
 from ._ops import (
     blockwise,
     cols,
-    dispatch,
     generic_in,
     scaled,
     single_entries,
@@ -123,8 +122,7 @@ def _x_angvec2tr(xp: Any, theta: object, v: object, unit: str = "rad") -> Any:
     return _x_angvec(xp, theta, v, unit, True)
 
 
-@dispatch(_x_angvec2r)
-@blockwise((0, 1))
+@blockwise((0, 1), generic=_x_angvec2r)
 def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Rotation by ``theta`` about the axis ``v`` (Rodrigues' formula).
 
@@ -157,8 +155,7 @@ def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, False)
 
 
-@dispatch(_x_angvec2tr)
-@blockwise((0, 1))
+@blockwise((0, 1), generic=_x_angvec2tr)
 def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[angvec2r(θ, v), 0], [0, 1]]``.
 
@@ -240,8 +237,7 @@ def _x_tr2angvec(
     return ops.out(theta / f, 0), ops.out(axis, 1)
 
 
-@dispatch(_x_tr2angvec)
-@blockwise((2, None, None, None))
+@blockwise((2, None, None, None), generic=_x_tr2angvec)
 def _tr2angvec(R: object, unit: str, check: object, atol: object) -> tuple[Any, FloatArray]:
     f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     q, batch, dtype = shepperd(R, "R", check, atol)

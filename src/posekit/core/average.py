@@ -30,7 +30,7 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, Ops, ScalarOps, dispatch, generic_in
+from ._ops import ArrayOps, Ops, ScalarOps, generic_in, other
 from .angvec import tr2angvec
 from .quaternions import q2r, qunit, r2q, shepperd_select
 from .rotations import check_poses, check_rotations, generic_rotation_in
@@ -214,7 +214,6 @@ def _x_angdiff(xp: Any, a: object, b: object = 0.0, unit: str = "rad") -> Any:
     return ops.out(ops.where(d > half, d - period, d), 0)
 
 
-@dispatch(_x_angdist)
 def angdist(A: object, B: object, unit: str = "rad") -> Any:
     """Geodesic distance between rotations: the angle of ``Aᵀ B``, in ``[0, π]``.
 
@@ -234,6 +233,10 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     >>> round(float(pk.angdist(pk.rotx(0.1), pk.rotx(0.4))), 15)
     0.3
     """
+    if (type(A) is not np.ndarray or type(B) is not np.ndarray) and (
+        xp := other(A, B, unit)
+    ) is not None:
+        return _x_angdist(xp, A, B, unit)
     ra, rb = as_rotation_part(A, "A"), as_rotation_part(B, "B")
     check_rotations(ra, "A")
     check_rotations(rb, "B")
@@ -246,7 +249,6 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     return tr2angvec(rel, unit=unit, check=False)[0]
 
 
-@dispatch(_x_angdiff)
 def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     """Angle difference ``a - b`` wrapped into ``(-π, π]`` (or ``(-180, 180]`` degrees).
 
@@ -277,6 +279,8 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     fa, fb = fast_float(a), fast_float(b)
     if fa is not None and fb is not None and math.isfinite(fa) and math.isfinite(fb):
         return np.float64(_wrapped_difference(fa, fb, half, ScalarOps))
+    if (xp := other(a, b)) is not None:
+        return _x_angdiff(xp, a, b, unit)
     ta, tb = as_real(a, "a"), as_real(b, "b")
     # Python numbers do not promote a float32 array (NumPy's rule for scalars)
     weak: list[Any] = [x if type(x) in (float, int) else y for x, y in ((a, ta), (b, tb))]

@@ -50,7 +50,6 @@ from ._ops import (
     ScalarOps,
     assemble,
     blockwise,
-    dispatch,
     entries,
     generic_in,
     single_entries,
@@ -384,8 +383,7 @@ def _x_eul2tr(xp: Any, *angles: object, unit: str = "rad") -> Any:
     return _x_eul2r(xp, *angles, unit=unit, hom=True)
 
 
-@dispatch(_x_eul2r)
-@blockwise((1,))
+@blockwise((1,), generic=_x_eul2r)
 def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -410,8 +408,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, False)
 
 
-@dispatch(_x_eul2tr)
-@blockwise((1,))
+@blockwise((1,), generic=_x_eul2tr)
 def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform from ZYZ Euler angles: ``[[Rz(φ) Ry(θ) Rz(ψ), 0], [0, 1]]``.
 
@@ -495,8 +492,7 @@ def _x_tr2eul(xp: Any, R: object, flip: bool, unit: str, check: object, atol: ob
     return x_angles_out(ops, a, b, c, unit)
 
 
-@dispatch(_x_tr2eul)
-@blockwise((2, None, None, None, None))
+@blockwise((2, None, None, None, None), generic=_x_tr2eul)
 def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> FloatArray:
     unit_factor(unit)
     r, batch, dtype, xp = rotation_in(R, "R", check, atol)
@@ -533,8 +529,7 @@ def _x_euler2tr(xp: Any, seq: str, *angles: object, unit: str = "rad") -> Any:
     return _x_euler2r(xp, seq, *angles, unit=unit, hom=True)
 
 
-@dispatch(_x_euler2r)
-@blockwise((None, 1))
+@blockwise((None, 1), generic=_x_euler2r)
 def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
 
@@ -562,8 +557,7 @@ def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, False)
 
 
-@dispatch(_x_euler2tr)
-@blockwise((None, 1))
+@blockwise((None, 1), generic=_x_euler2tr)
 def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[euler2r(seq, a, b, c), 0], [0, 1]]``.
 
@@ -599,8 +593,7 @@ def _x_tr2euler(
     return x_angles_out(ops, a, b, c, unit)
 
 
-@dispatch(_x_tr2euler)
-@blockwise((2, None))
+@blockwise((2, None), generic=_x_tr2euler)
 def tr2euler(
     R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: float | None = None
 ) -> FloatArray:

@@ -35,8 +35,8 @@ from ._ops import (
     Ops,
     ScalarOps,
     assemble,
-    dispatch,
     generic_in,
+    other,
 )
 from .quaternions import (
     _r_entries,
@@ -144,7 +144,6 @@ def _x_fraction(xp: Any, s: object, ops: GenericOps) -> Any:
     return t
 
 
-@dispatch(_x_qslerp)
 def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArray:
     """Spherical linear interpolation between unit quaternions.
 
@@ -177,6 +176,10 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
     >>> bool(np.allclose(pk.q2r(pk.qslerp(q0, q1, 0.25)), pk.rotz(0.25), atol=1e-15))
     True
     """
+    if (type(q0) is not np.ndarray or type(q1) is not np.ndarray or type(s) is not float) and (
+        xp := other(q0, q1, s, shortest)
+    ) is not None:
+        return _x_qslerp(xp, q0, q1, s, shortest)
     a = unit_quaternion(q0, "q0")
     b = unit_quaternion(q1, "q1")
     t = as_real(s, "s")
@@ -234,7 +237,6 @@ def _x_trinterp(xp: Any, T0: object, T1: object, s: object = None) -> Any:
     return ops.out(ops.where(mask == 1.0, a1, out), 2)
 
 
-@dispatch(_x_trinterp)
 def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     """Interpolate poses: rotation by slerp, translation linearly.
 
@@ -260,6 +262,10 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     >>> Ts.shape, Ts[2, :3, 3]
     ((5, 4, 4), array([1., 0., 0.]))
     """
+    if (type(T0) is not np.ndarray or type(T1) is not np.ndarray or type(s) is not float) and (
+        xp := other(T0, T1, s)
+    ) is not None:
+        return _x_trinterp(xp, T0, T1, s)
     frac = fast_float(s if s is not None else T1)
     if frac is not None:
         one = s is None

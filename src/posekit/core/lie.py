@@ -50,8 +50,8 @@ from ._ops import (
     assemble,
     blockwise,
     cols,
-    dispatch,
     generic_in,
+    other,
     row_norms,
     scaled,
     single_vector,
@@ -281,8 +281,7 @@ def _x_trexp(xp: Any, x: object) -> Any:
     return ops.out(ops.assemble(hom_entries(r, t), 4), 2)
 
 
-@dispatch(_x_trexp)
-@blockwise((1,))
+@blockwise((1,), generic=_x_trexp)
 def trexp(x: object) -> FloatArray:
     """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
 
@@ -371,8 +370,7 @@ def _x_trlog(
     return ops.out(ops.assemble(skew_entries(*w), 3), 2)
 
 
-@dispatch(_x_trlog)
-@blockwise((2,))
+@blockwise((2,), generic=_x_trlog)
 def trlog(
     T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
 ) -> FloatArray:
@@ -445,7 +443,6 @@ def _x_tr2adjoint(xp: Any, T: object) -> Any:
     return ops.out(ops.assemble(e, 6), 2)
 
 
-@dispatch(_x_tr2adjoint)
 def tr2adjoint(T: object) -> FloatArray:
     """Adjoint of SE(3) (6x6) or SO(3) (3x3), for twists ordered ``(v, ω)``.
 
@@ -466,6 +463,8 @@ def tr2adjoint(T: object) -> FloatArray:
     >>> pk.tr2adjoint(pk.transl(1, 0, 0))[1]
     array([ 0.,  1.,  0.,  0.,  0., -1.])
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_tr2adjoint(xp, T)
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         return a.copy()
@@ -613,8 +612,7 @@ def _x_trjacr(xp: Any, x: object, inv: bool = False) -> Any:
     return _x_jac(xp, x, False, bool(inv))
 
 
-@dispatch(_x_trjacl)
-@blockwise((1,))
+@blockwise((1,), generic=_x_trjacl)
 def trjacl(x: object, inv: bool = False) -> FloatArray:
     """Left Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)``.
 
@@ -652,8 +650,7 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, True, inv)
 
 
-@dispatch(_x_trjacr)
-@blockwise((1,))
+@blockwise((1,), generic=_x_trjacr)
 def trjacr(x: object, inv: bool = False) -> FloatArray:
     """Right Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
 

@@ -31,8 +31,8 @@ from ._ops import (
     assemble,
     blockwise,
     cols,
-    dispatch,
     generic_in,
+    other,
     scaled,
     single_entries,
     single_vector,
@@ -113,8 +113,7 @@ def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
     return ops.out(ops.assemble(e, 3), 2)
 
 
-@dispatch(_x_q2r)
-@blockwise((1, None))
+@blockwise((1, None), generic=_x_q2r)
 def _q2r(q: object, hom: bool) -> FloatArray:
     c, batch, dtype = quat_in(q)
     (w, x, y, z), n2, _ = scaled(c, batch)
@@ -299,8 +298,7 @@ def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     return ops.out(ops.stack(shepperd_select(r, ops)), 1)
 
 
-@dispatch(_x_r2q)
-@blockwise((2, None, None))
+@blockwise((2, None, None), generic=_x_r2q)
 def _r2q(R: object, check: object, atol: object) -> FloatArray:
     r, batch, dtype, _ = rotation_in(R, "R", check, atol)
     return _shepperd_batch(r, batch or (), dtype)
@@ -367,8 +365,7 @@ def _x_qqmul(xp: Any, q1: object, q2: object) -> Any:
     return o1.out(o1.stack(_hamilton(cols(a, 4), cols(b, 4))), 1)
 
 
-@dispatch(_x_qqmul)
-@blockwise((1, 1))
+@blockwise((1, 1), generic=_x_qqmul)
 def _qqmul(q1: object, q2: object) -> FloatArray:
     p, bp, dp = quat_in(q1, "q1")
     q, bq, dq = quat_in(q2, "q2")
@@ -384,8 +381,7 @@ def _x_qconj(xp: Any, q: object) -> Any:
     return ops.out(ops.stack((w, -x, -y, -z)), 1)
 
 
-@dispatch(_x_qconj)
-@blockwise((1,))
+@blockwise((1,), generic=_x_qconj)
 def qconj(q: object) -> FloatArray:
     """Conjugate ``q* = (s, -v)``; the inverse rotation of a unit quaternion.
 
@@ -415,8 +411,7 @@ def _x_qnorm(xp: Any, q: object) -> Any:
     return ops.out(ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0), 0)
 
 
-@dispatch(_x_qnorm)
-@blockwise((1,))
+@blockwise((1,), generic=_x_qnorm)
 def qnorm(q: object) -> Any:
     """Norm ``|q| = sqrt(s² + x² + y² + z²)``.
 
@@ -455,8 +450,7 @@ def _x_qunit(xp: Any, q: object) -> Any:
     return ops.out(ops.stack((w * s, x * s, y * s, z * s)), 1)
 
 
-@dispatch(_x_qunit)
-@blockwise((1,))
+@blockwise((1,), generic=_x_qunit)
 def qunit(q: object) -> FloatArray:
     """The unit quaternion ``q / |q|``; a quaternion already unit to rounding is returned as is.
 
@@ -503,8 +497,7 @@ def _x_qinv(xp: Any, q: object) -> Any:
     return ops.out(ops.stack((w * s, -x * s, -y * s, -z * s)), 1)
 
 
-@dispatch(_x_qinv)
-@blockwise((1,))
+@blockwise((1,), generic=_x_qinv)
 def qinv(q: object) -> FloatArray:
     """Inverse ``q⁻¹ = q* / |q|²``, so that ``q ⊗ q⁻¹ = (1, 0, 0, 0)``.
 
@@ -562,8 +555,7 @@ def _x_qvmul(xp: Any, q: object, v: object) -> Any:
     return ops.out(ops.stack(_rotate(qe, cols(b, 3), 2.0 / n2)), 1)
 
 
-@dispatch(_x_qvmul)
-@blockwise((1, 1))
+@blockwise((1, 1), generic=_x_qvmul)
 def qvmul(q: object, v: object) -> FloatArray:
     """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
 
@@ -622,7 +614,6 @@ def _x_xyzw2q(xp: Any, q: object) -> Any:
     return _x_perm(xp, q, (3, 0, 1, 2))
 
 
-@dispatch(_x_q2xyzw)
 def q2xyzw(q: object) -> FloatArray:
     """Scalar-first ``[s, x, y, z]`` to scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen).
 
@@ -640,10 +631,11 @@ def q2xyzw(q: object) -> FloatArray:
     >>> pk.q2xyzw([1, 2, 3, 4])
     array([2., 3., 4., 1.])
     """
+    if (type(q) is not np.ndarray) and (xp := other(q)) is not None:
+        return _x_q2xyzw(xp, q)
     return as_shaped(q, "q", (4,))[..., [1, 2, 3, 0]]
 
 
-@dispatch(_x_xyzw2q)
 def xyzw2q(q: object) -> FloatArray:
     """Scalar-last ``[x, y, z, s]`` (scipy, ROS, Eigen) to scalar-first ``[s, x, y, z]``.
 
@@ -661,4 +653,6 @@ def xyzw2q(q: object) -> FloatArray:
     >>> pk.xyzw2q([2, 3, 4, 1])
     array([1., 2., 3., 4.])
     """
+    if (type(q) is not np.ndarray) and (xp := other(q)) is not None:
+        return _x_xyzw2q(xp, q)
     return as_shaped(q, "q", (4,))[..., [3, 0, 1, 2]]

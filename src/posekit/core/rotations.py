@@ -25,7 +25,7 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import GenericOps, assemble, blockwise, cols, dispatch, entries, generic_in, stack_last
+from ._ops import GenericOps, assemble, blockwise, cols, entries, generic_in, other, stack_last
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -78,8 +78,7 @@ def _x_elementary(xp: Any, axis: str, theta: object, unit: str, hom: bool) -> An
     return ops.out(ops.assemble(e, 3), 2)
 
 
-@dispatch(_x_elementary)
-@blockwise((None, 0, None, None))
+@blockwise((None, 0, None, None), generic=_x_elementary)
 def _elementary_batch(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     ta = as_real(theta, "theta") * unit_factor(unit)
     e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
@@ -189,8 +188,7 @@ def _x_vex(xp: Any, S: object) -> Any:
     )
 
 
-@dispatch(_x_skew)
-@blockwise((1,))
+@blockwise((1,), generic=_x_skew)
 def skew(v: object) -> FloatArray:
     """Skew-symmetric matrix of a 3-vector.
 
@@ -217,8 +215,7 @@ def skew(v: object) -> FloatArray:
     return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
 
 
-@dispatch(_x_vex)
-@blockwise((2,))
+@blockwise((2,), generic=_x_vex)
 def vex(S: object) -> FloatArray:
     """The 3-vector of a skew-symmetric matrix, the inverse of :func:`skew`.
 
@@ -265,7 +262,6 @@ def _x_vexa(xp: Any, X: object) -> Any:
     return ops.out(ops.stack([*(a[..., k, 3] for k in range(3)), *(0.5 * e for e in w)]), 1)
 
 
-@dispatch(_x_skewa)
 def skewa(x: object) -> FloatArray:
     """The se(3) matrix of a 6-vector (twist) ``(v, ω)``.
 
@@ -287,13 +283,14 @@ def skewa(x: object) -> FloatArray:
            [ 1.,  0., -0.,  2.],
            [-0.,  0.,  0.,  3.]])
     """
+    if (type(x) is not np.ndarray) and (xp := other(x)) is not None:
+        return _x_skewa(xp, x)
     a = as_shaped(x, "x", (6,))
     v1, v2, v3, w1, w2, w3 = (a[..., k] for k in range(6))
     e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
     return assemble(e, a.shape[:-1], 4, a.dtype)
 
 
-@dispatch(_x_vexa)
 def vexa(X: object) -> FloatArray:
     """The 6-vector ``(v, ω)`` of an se(3) matrix, the inverse of :func:`skewa`.
 
@@ -311,6 +308,8 @@ def vexa(X: object) -> FloatArray:
     >>> pk.vexa(pk.skewa([1, 2, 3, 4, 5, 6]))
     array([1., 2., 3., 4., 5., 6.])
     """
+    if (type(X) is not np.ndarray) and (xp := other(X)) is not None:
+        return _x_vexa(xp, X)
     a = as_shaped(X, "X", (4, 4))
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
@@ -585,7 +584,6 @@ def _x_isrot(xp: Any, R: object, atol: float | None = None) -> Any:
     return (err <= tol) & (det > 0.0)
 
 
-@dispatch(_x_isrot)
 def isrot(R: object, atol: float | None = None) -> Any:
     """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
 
@@ -617,6 +615,8 @@ def isrot(R: object, atol: float | None = None) -> Any:
     >>> pk.isrot([1, 2, 3]), pk.isrot("R")
     (False, False)
     """
+    if (type(R) is not np.ndarray) and (xp := other(R, atol)) is not None:
+        return _x_isrot(xp, R, atol)
     if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
         r = R.ravel().tolist()
         tol = default_atol(R, atol)

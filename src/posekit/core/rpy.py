@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, unit_factor
-from ._ops import ScalarOps, blockwise, dispatch, single_entries
+from ._ops import ScalarOps, blockwise, single_entries
 from .euler import (
     _TOL64,
     XYZ,
@@ -75,8 +75,7 @@ def _x_tr2rpy(xp: Any, R: object, xyz: bool, unit: str, check: object, atol: obj
     return x_angles_out(ops, roll, pitch, yaw, unit)
 
 
-@dispatch(_x_rpy2r)
-@blockwise((1,))
+@blockwise((1,), generic=_x_rpy2r)
 def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Rotation matrix from roll, pitch and yaw.
 
@@ -111,8 +110,7 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     return _rpy(angles, order, unit, False)
 
 
-@dispatch(_x_rpy2tr)
-@blockwise((1,))
+@blockwise((1,), generic=_x_rpy2tr)
 def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[rpy2r(roll, pitch, yaw, order), 0], [0, 1]]``.
 
@@ -185,8 +183,7 @@ def tr2rpy(
     return _tr2rpy(R, xyz, unit, check, atol)
 
 
-@dispatch(_x_tr2rpy)
-@blockwise((2, None, None, None, None))
+@blockwise((2, None, None, None, None), generic=_x_tr2rpy)
 def _tr2rpy(R: object, xyz: bool, unit: str, check: object, atol: object) -> FloatArray:
     unit_factor(unit)
     r, batch, dtype, xp = rotation_in(R, "R", check, atol)

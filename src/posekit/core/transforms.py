@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import as_points, assemble, blockwise, cols, dispatch, generic_in, single_vector
+from ._ops import as_points, assemble, blockwise, cols, generic_in, other, single_vector
 from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -124,7 +124,6 @@ def _x_transl(xp: Any, *args: object) -> Any:
     return ops.out(ops.assemble(hom_entries(_EYE3, t), 4), 2)
 
 
-@dispatch(_x_transl)
 def transl(*args: object) -> FloatArray:
     """Pure translation ``[[I, t], [0, 1]]``, or the translation of a transform.
 
@@ -153,6 +152,8 @@ def transl(*args: object) -> FloatArray:
             t = (math.inf,)
         if math.isfinite(sum(t)):
             return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
+    if (xp := other(*args)) is not None:
+        return _x_transl(xp, *args)
     if len(args) == 1:
         a = as_real(args[0], "t")
         if a.ndim >= 2 and a.shape[-2:] == (4, 4):
@@ -210,7 +211,6 @@ def _x_homtrans(xp: Any, T: object, points: object) -> Any:
     return ops.out(ops.stack(rows), 1)
 
 
-@dispatch(_x_r2t)
 def r2t(R: object) -> FloatArray:
     """Rotation matrix to homogeneous transform: ``[[R, 0], [0, 1]]``.
 
@@ -228,6 +228,8 @@ def r2t(R: object) -> FloatArray:
     >>> pk.r2t(pk.rotz(0.1))[3]
     array([0., 0., 0., 1.])
     """
+    if (type(R) is not np.ndarray) and (xp := other(R)) is not None:
+        return _x_r2t(xp, R)
     r = as_shaped(R, "R", (3, 3))
     out = np.zeros((*r.shape[:-2], 4, 4), dtype=r.dtype)
     out[..., :3, :3] = r
@@ -235,7 +237,6 @@ def r2t(R: object) -> FloatArray:
     return out
 
 
-@dispatch(_x_t2r)
 def t2r(T: object) -> FloatArray:
     """The rotation part of homogeneous transforms: ``T[..., :3, :3]`` (a copy).
 
@@ -253,10 +254,11 @@ def t2r(T: object) -> FloatArray:
     >>> bool(np.array_equal(pk.t2r(pk.trotx(0.2)), pk.rotx(0.2)))
     True
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_t2r(xp, T)
     return as_shaped(T, "T", (4, 4))[..., :3, :3].copy()
 
 
-@dispatch(_x_rt2tr)
 def rt2tr(R: object, t: object) -> FloatArray:
     """Homogeneous transforms from rotations and translations: ``[[R, t], [0, 1]]``.
 
@@ -277,6 +279,8 @@ def rt2tr(R: object, t: object) -> FloatArray:
     >>> pk.rt2tr(pk.rotx(0.3), [1, 2, 3])[:, 3]
     array([1., 2., 3., 1.])
     """
+    if (type(R) is not np.ndarray or type(t) is not np.ndarray) and (xp := other(R, t)) is not None:
+        return _x_rt2tr(xp, R, t)
     r = as_shaped(R, "R", (3, 3))
     v = as_shaped(t, "t", (3,))
     batch = broadcast_shapes(r.shape[:-2], v.shape[:-1], ("R", "t"))
@@ -287,7 +291,6 @@ def rt2tr(R: object, t: object) -> FloatArray:
     return out
 
 
-@dispatch(_x_tr2rt)
 def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
     """Split homogeneous transforms into rotations and translations (copies).
 
@@ -307,6 +310,8 @@ def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
     >>> t
     array([1., 2., 3.])
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_tr2rt(xp, T)
     a = as_shaped(T, "T", (4, 4))
     return a[..., :3, :3].copy(), a[..., :3, 3].copy()
 
@@ -321,8 +326,7 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
-@dispatch(_x_trinv)
-@blockwise((2,))
+@blockwise((2,), generic=_x_trinv)
 def trinv(T: object) -> FloatArray:
     """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
 
@@ -358,7 +362,6 @@ def trinv(T: object) -> FloatArray:
     return out
 
 
-@dispatch(_x_homtrans)
 def homtrans(T: object, points: object) -> FloatArray:
     """Apply transforms (or rotations) to points given as rows.
 
@@ -386,6 +389,10 @@ def homtrans(T: object, points: object) -> FloatArray:
     >>> pk.homtrans(pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"), [1, 0, 0]).round(12)
     array([1., 1., 0.])
     """
+    if (type(T) is not np.ndarray or type(points) is not np.ndarray) and (
+        xp := other(T, points)
+    ) is not None:
+        return _x_homtrans(xp, T, points)
     if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
         p1 = single_vector(points, 3)
         if p1 is not None:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import GenericOps, blockwise, cols, dispatch, generic_in, unit_rows
+from ._ops import GenericOps, blockwise, cols, generic_in, unit_rows
 from .euler import matrix_out
 
 __all__ = ["oa2r", "oa2tr"]
@@ -87,8 +87,7 @@ def _x_oa2tr(xp: Any, o: object, a: object) -> Any:
     return _x_oa(xp, o, a, True)
 
 
-@dispatch(_x_oa2r)
-@blockwise((1, 1))
+@blockwise((1, 1), generic=_x_oa2r)
 def oa2r(o: object, a: object) -> FloatArray:
     """Rotation matrix from an orientation and an approach vector: ``R = [n o' â]``.
 
@@ -122,8 +121,7 @@ def oa2r(o: object, a: object) -> FloatArray:
     return _oa(o, a, False)
 
 
-@dispatch(_x_oa2tr)
-@blockwise((1, 1))
+@blockwise((1, 1), generic=_x_oa2tr)
 def oa2tr(o: object, a: object) -> FloatArray:
     """Homogeneous transform ``[[oa2r(o, a), 0], [0, 1]]``.
 
