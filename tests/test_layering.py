@@ -19,6 +19,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "posekit"
 
 CORE = [
     "core._ops",
+    "core._dask",
     "core.rotations",
     "core.transforms",
     "core.euler",

@@ -92,14 +92,23 @@ def _plain_data(x: NDArray[Any], name: str) -> NDArray[Any]:
     return x.view(np.ndarray)
 
 
+_SEQUENCES = (list, tuple, float, int)
+
+
+def _is_dask(x: object) -> bool:
+    t = type(x)
+    return t.__name__ == "Array" and t.__module__.split(".")[0] == "dask"
+
+
 def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
 
     Raises
     ------
     TypeError
-        If ``x`` is not made of real numbers (strings, objects, complex, booleans), or is
-        an ndarray subclass whose values are not its plain data.
+        If ``x`` is not made of real numbers (strings, objects, complex, booleans), is
+        an ndarray subclass whose values are not its plain data, or is a dask array
+        (the functions that take them lazily never get here).
     ValueError
         If an element is NaN or infinite, or ``x`` is a masked array with masked entries
         (NumPy would read through the mask).
@@ -109,6 +118,11 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     elif isinstance(x, np.ndarray):
         a = _plain_data(x, name)
     else:
+        if type(x) not in _SEQUENCES and _is_dask(x):
+            raise TypeError(
+                f"{name}: this function does not take a dask array (NumPy would compute it "
+                f"whole, eagerly); compute it first: {name}.compute()"
+            )
         try:
             a = np.asarray(x)
         except (ValueError, TypeError) as exc:

@@ -275,6 +275,8 @@ def blockwise(
                 for a in args:
                     if type(a) not in _NATIVE:
                         xp = foreign(args)
+                        if xp is LAZY:
+                            return lazy(wrapper, *args, **kwargs)
                         if xp is not None:
                             return generic(xp, *args, **kwargs)
                         break
@@ -345,8 +347,12 @@ def foreign(args: Sequence[Any]) -> Any:
     """The array namespace of the non-NumPy arrays among ``args``, or None for none.
 
     Raises ``TypeError`` naming both libraries when the arrays come from two (a NumPy
-    array beside a torch tensor counts: convert one of them).
+    array beside a torch tensor counts: convert one of them). Dask arrays (beside NumPy
+    arrays or alone) give :data:`LAZY`: the caller maps its NumPy function over the blocks
+    with :func:`lazy`.
     """
+    if any(_library(a) == "dask" for a in args):
+        return _lazy_or_mix(args)
     arrays = [
         a
         for a in args
@@ -367,6 +373,30 @@ def foreign(args: Sequence[Any]) -> Any:
     from array_api_compat import array_namespace
 
     return array_namespace(*arrays)
+
+
+#: What :func:`foreign` gives for dask arrays: map the NumPy function over blocks.
+LAZY = "dask"
+
+
+def _lazy_or_mix(args: Sequence[Any]) -> str:
+    libs = {_library(a) for a in args if type(a) not in _NATIVE and hasattr(a, "shape")}
+    libs -= {"numpy", "dask"}
+    if libs:
+        raise TypeError(
+            "expected arrays from one array library, got a mix of dask and "
+            + " and ".join(sorted(libs))
+            + "; convert them to one library first"
+        )
+    return LAZY
+
+
+def lazy(f: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """``f(*args, **kwargs)`` with dask arrays among ``args``: a lazy dask array whose
+    blocks are ``f`` of NumPy blocks (see :mod:`posekit.core._dask`, imported only now)."""
+    from ._dask import apply
+
+    return apply(f, args, kwargs)
 
 
 def tracing(x: object) -> bool:
@@ -524,9 +554,7 @@ def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:
     """Send calls with non-NumPy arrays to ``generic(xp, *args, **kwargs)``.
 
     The one place where a call leaves the NumPy path: NumPy arrays, numbers and
-    sequences cost one type test per positional argument. (A Dask branch goes here:
-    ``xp`` is then ``dask.array``'s namespace, and the call can map ``generic`` or the
-    NumPy function over blocks.)
+    sequences cost one type test per positional argument. Dask arrays go to :func:`lazy`.
     """
 
     def decorate(f: _F) -> _F:
@@ -535,6 +563,8 @@ def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:
             for a in args:
                 if type(a) not in _NATIVE:
                     xp = foreign(args)
+                    if xp is LAZY:
+                        return lazy(wrapper, *args, **kwargs)
                     if xp is not None:
                         return generic(xp, *args, **kwargs)
                     break

@@ -30,7 +30,7 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, Ops, ScalarOps, generic_in, other
+from ._ops import LAZY, ArrayOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
 from .quaternions import q2r, qunit, r2q, shepperd_select
 from .rotations import check_poses, check_rotations, generic_rotation_in
@@ -236,6 +236,8 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     if (type(A) is not np.ndarray or type(B) is not np.ndarray) and (
         xp := other(A, B, unit)
     ) is not None:
+        if xp is LAZY:
+            return lazy(angdist, A, B, unit)
         return _x_angdist(xp, A, B, unit)
     ra, rb = as_rotation_part(A, "A"), as_rotation_part(B, "B")
     check_rotations(ra, "A")
@@ -280,6 +282,8 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     if fa is not None and fb is not None and math.isfinite(fa) and math.isfinite(fb):
         return np.float64(_wrapped_difference(fa, fb, half, ScalarOps))
     if (xp := other(a, b)) is not None:
+        if xp is LAZY:
+            return lazy(angdiff, a, b, unit)
         return _x_angdiff(xp, a, b, unit)
     ta, tb = as_real(a, "a"), as_real(b, "b")
     # Python numbers do not promote a float32 array (NumPy's rule for scalars)

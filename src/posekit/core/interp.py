@@ -29,6 +29,7 @@ import numpy as np
 from .._checks import FloatArray, as_real, broadcast_shapes, fast_float, raise_where
 from ._ops import (
     F64,
+    LAZY,
     PI,
     ArrayOps,
     GenericOps,
@@ -36,6 +37,7 @@ from ._ops import (
     ScalarOps,
     assemble,
     generic_in,
+    lazy,
     other,
 )
 from .quaternions import (
@@ -179,6 +181,8 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
     if (type(q0) is not np.ndarray or type(q1) is not np.ndarray or type(s) is not float) and (
         xp := other(q0, q1, s, shortest)
     ) is not None:
+        if xp is LAZY:
+            return lazy(qslerp, q0, q1, s, shortest)
         return _x_qslerp(xp, q0, q1, s, shortest)
     a = unit_quaternion(q0, "q0")
     b = unit_quaternion(q1, "q1")
@@ -265,6 +269,8 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     if (type(T0) is not np.ndarray or type(T1) is not np.ndarray or type(s) is not float) and (
         xp := other(T0, T1, s)
     ) is not None:
+        if xp is LAZY:
+            return lazy(trinterp, T0, T1, s)
         return _x_trinterp(xp, T0, T1, s)
     frac = fast_float(s if s is not None else T1)
     if frac is not None:

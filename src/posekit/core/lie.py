@@ -43,6 +43,7 @@ import numpy as np
 
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
 from ._ops import (
+    LAZY,
     ArrayOps,
     GenericOps,
     Ops,
@@ -51,6 +52,7 @@ from ._ops import (
     blockwise,
     cols,
     generic_in,
+    lazy,
     other,
     row_norms,
     scaled,
@@ -464,6 +466,8 @@ def tr2adjoint(T: object) -> FloatArray:
     array([ 0.,  1.,  0.,  0.,  0., -1.])
     """
     if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        if xp is LAZY:
+            return lazy(tr2adjoint, T)
         return _x_tr2adjoint(xp, T)
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
@@ -717,6 +721,8 @@ def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Flo
     >>> pk.screw2tw([0, 0, 2], pitch=np.inf)  # prismatic along z
     array([0., 0., 1., 0., 0., 0.])
     """
+    if other(a, q, pitch) is LAZY:
+        return lazy(screw2tw, a, q, pitch)
     w = np.stack(unit_rows(as_shaped(a, "a", (3,)), "a", "direction"), axis=-1)
     p = as_shaped(q, "q", (3,))
     h = as_real(pitch, "pitch", finite=False)
@@ -755,6 +761,8 @@ def tw2screw(S: object) -> tuple[Any, Any, FloatArray]:
     >>> float(theta), float(pitch), pole + 0.0
     (1.0, 0.5, array([1., 0., 0.]))
     """
+    if type(S) is not np.ndarray and other(S) is LAZY:
+        return lazy(tw2screw, S)
     x = as_shaped(S, "S", (6,))
     v, w = x[..., :3], x[..., 3:]
     nw = row_norms(w)

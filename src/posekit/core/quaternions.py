@@ -26,12 +26,14 @@ import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
 from ._ops import (
+    LAZY,
     GenericOps,
     as_points,
     assemble,
     blockwise,
     cols,
     generic_in,
+    lazy,
     other,
     scaled,
     single_entries,
@@ -632,6 +634,8 @@ def q2xyzw(q: object) -> FloatArray:
     array([2., 3., 4., 1.])
     """
     if (type(q) is not np.ndarray) and (xp := other(q)) is not None:
+        if xp is LAZY:
+            return lazy(q2xyzw, q)
         return _x_q2xyzw(xp, q)
     return as_shaped(q, "q", (4,))[..., [1, 2, 3, 0]]
 
@@ -654,5 +658,7 @@ def xyzw2q(q: object) -> FloatArray:
     array([1., 2., 3., 4.])
     """
     if (type(q) is not np.ndarray) and (xp := other(q)) is not None:
+        if xp is LAZY:
+            return lazy(xyzw2q, q)
         return _x_xyzw2q(xp, q)
     return as_shaped(q, "q", (4,))[..., [3, 0, 1, 2]]

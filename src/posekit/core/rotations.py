@@ -25,7 +25,18 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import GenericOps, assemble, blockwise, cols, entries, generic_in, other, stack_last
+from ._ops import (
+    LAZY,
+    GenericOps,
+    assemble,
+    blockwise,
+    cols,
+    entries,
+    generic_in,
+    lazy,
+    other,
+    stack_last,
+)
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -284,6 +295,8 @@ def skewa(x: object) -> FloatArray:
            [-0.,  0.,  0.,  3.]])
     """
     if (type(x) is not np.ndarray) and (xp := other(x)) is not None:
+        if xp is LAZY:
+            return lazy(skewa, x)
         return _x_skewa(xp, x)
     a = as_shaped(x, "x", (6,))
     v1, v2, v3, w1, w2, w3 = (a[..., k] for k in range(6))
@@ -309,6 +322,8 @@ def vexa(X: object) -> FloatArray:
     array([1., 2., 3., 4., 5., 6.])
     """
     if (type(X) is not np.ndarray) and (xp := other(X)) is not None:
+        if xp is LAZY:
+            return lazy(vexa, X)
         return _x_vexa(xp, X)
     a = as_shaped(X, "X", (4, 4))
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
@@ -616,6 +631,8 @@ def isrot(R: object, atol: float | None = None) -> Any:
     (False, False)
     """
     if (type(R) is not np.ndarray) and (xp := other(R, atol)) is not None:
+        if xp is LAZY:
+            return lazy(isrot, R, atol)
         return _x_isrot(xp, R, atol)
     if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
         r = R.ravel().tolist()
@@ -656,6 +673,8 @@ def trnorm(R: object) -> FloatArray:
     >>> bool(np.allclose(pk.trnorm(1.01 * pk.rotx(0.3)), pk.rotx(0.3), atol=1e-15))
     True
     """
+    if type(R) is not np.ndarray and other(R) is LAZY:
+        return lazy(trnorm, R)
     a = as_real(R, "R")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         out = a.copy()

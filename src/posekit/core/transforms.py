@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import as_points, assemble, blockwise, cols, generic_in, other, single_vector
+from ._ops import LAZY, as_points, assemble, blockwise, cols, generic_in, lazy, other, single_vector
 from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
 
 __all__ = [
@@ -153,6 +153,8 @@ def transl(*args: object) -> FloatArray:
         if math.isfinite(sum(t)):
             return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
     if (xp := other(*args)) is not None:
+        if xp is LAZY:
+            return lazy(transl, *args)
         return _x_transl(xp, *args)
     if len(args) == 1:
         a = as_real(args[0], "t")
@@ -229,6 +231,8 @@ def r2t(R: object) -> FloatArray:
     array([0., 0., 0., 1.])
     """
     if (type(R) is not np.ndarray) and (xp := other(R)) is not None:
+        if xp is LAZY:
+            return lazy(r2t, R)
         return _x_r2t(xp, R)
     r = as_shaped(R, "R", (3, 3))
     out = np.zeros((*r.shape[:-2], 4, 4), dtype=r.dtype)
@@ -255,6 +259,8 @@ def t2r(T: object) -> FloatArray:
     True
     """
     if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        if xp is LAZY:
+            return lazy(t2r, T)
         return _x_t2r(xp, T)
     return as_shaped(T, "T", (4, 4))[..., :3, :3].copy()
 
@@ -280,6 +286,8 @@ def rt2tr(R: object, t: object) -> FloatArray:
     array([1., 2., 3., 1.])
     """
     if (type(R) is not np.ndarray or type(t) is not np.ndarray) and (xp := other(R, t)) is not None:
+        if xp is LAZY:
+            return lazy(rt2tr, R, t)
         return _x_rt2tr(xp, R, t)
     r = as_shaped(R, "R", (3, 3))
     v = as_shaped(t, "t", (3,))
@@ -311,6 +319,8 @@ def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
     array([1., 2., 3.])
     """
     if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        if xp is LAZY:
+            return lazy(tr2rt, T)
         return _x_tr2rt(xp, T)
     a = as_shaped(T, "T", (4, 4))
     return a[..., :3, :3].copy(), a[..., :3, 3].copy()
@@ -392,6 +402,8 @@ def homtrans(T: object, points: object) -> FloatArray:
     if (type(T) is not np.ndarray or type(points) is not np.ndarray) and (
         xp := other(T, points)
     ) is not None:
+        if xp is LAZY:
+            return lazy(homtrans, T, points)
         return _x_homtrans(xp, T, points)
     if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
         p1 = single_vector(points, 3)
@@ -455,6 +467,8 @@ def ishom(T: object, atol: float | None = None) -> Any:
     >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T)), pk.ishom(pk.rotx(0.3))
     (True, False, False)
     """
+    if type(T) is not np.ndarray and other(T, atol) is LAZY:
+        return lazy(ishom, T, atol)
     tol_opt = atol_value(atol)
     try:
         a = as_shaped(T, "T", (4, 4), finite=False)
