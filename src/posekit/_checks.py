@@ -20,6 +20,9 @@ by the generic path (:func:`posekit.core._ops.generic_in` and
   **the outputs of the offending poses are NaN** (every entry of them), the other poses'
   outputs are unaffected, and nothing raises (scipy's array-API mode does the same).
   ``check=False`` skips the rotation test (not the static checks), on every path.
+
+Dask arrays (:mod:`posekit.core._dask`): static checks at once; value checks raise at
+compute time, naming the argument, with the batch index counted within the dask chunk.
 """
 
 from __future__ import annotations
