@@ -68,6 +68,16 @@ def test_every_function_is_on_a_page(pages: dict[str, str]) -> None:
         assert f".. {directive}:: {target}\n" in text, name
 
 
+def test_every_function_of_posekit_plot_is_on_the_plot_page(pages: dict[str, str]) -> None:
+    from posekit import plot
+
+    page = pages["functions-plot.rst"]
+    names = [n for n in plot.__all__ if inspect.isfunction(getattr(plot, n))]
+    assert "default_length" in names
+    for name in names:
+        assert f".. autofunction:: posekit.plot.{name}\n" in page, name
+
+
 def test_every_public_member_is_listed(pages: dict[str, str]) -> None:
     for name in ("SE3", "SO3", "Quaternion", "UnitQuaternion", "Twist3"):
         page = pages[f"class-{name}.rst"]

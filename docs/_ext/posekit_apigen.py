@@ -40,14 +40,26 @@ OWN_NAMESPACE = {"posekit.plot"}
 
 
 def public_functions() -> dict[str, list[str]]:
-    """Functions of ``posekit.__all__``, by defining module, in the order of ``TITLES``."""
+    """Functions of ``posekit.__all__``, by defining module, in the order of ``TITLES``,
+    and the functions of ``posekit.plot.__all__`` (such as ``default_length``)."""
     groups: dict[str, list[str]] = {}
     for name in sorted(posekit.__all__):
         obj = getattr(posekit, name)
         if not inspect.isclass(obj):
             groups.setdefault(obj.__module__, []).append(name)
+    for name in plot_functions():
+        if name not in groups.setdefault("posekit.plot", []):
+            groups["posekit.plot"].append(name)
+    groups["posekit.plot"].sort()
     rank = {module: i for i, module in enumerate(TITLES)}
     return dict(sorted(groups.items(), key=lambda kv: (rank.get(kv[0], len(rank)), kv[0])))
+
+
+def plot_functions() -> list[str]:
+    """Functions of ``posekit.plot.__all__`` (matplotlib is imported only when they run)."""
+    from posekit import plot
+
+    return sorted(n for n in plot.__all__ if inspect.isfunction(getattr(plot, n)))
 
 
 def public_classes() -> list[str]:
@@ -70,6 +82,9 @@ def _doc(owner: Any, name: str) -> str | None:
 def undocumented() -> list[str]:
     """Every public name (function, class, class member, the CLI) without a docstring."""
     missing = [n for n in posekit.__all__ if not inspect.getdoc(getattr(posekit, n))]
+    from posekit import plot
+
+    missing += [f"plot.{n}" for n in plot_functions() if not inspect.getdoc(getattr(plot, n))]
     for cname in public_classes():
         cls = getattr(posekit, cname)
         missing += [f"{cname}.{m}" for m in public_members(cls) if not _doc(cls, m)]
@@ -81,6 +96,8 @@ def undocumented() -> list[str]:
 
 
 def _target(name: str) -> str:
+    if not hasattr(posekit, name):
+        return f"posekit.plot.{name}"
     obj = getattr(posekit, name)
     module = obj.__module__
     return f"{module}.{name}" if module in OWN_NAMESPACE else f"posekit.{name}"

@@ -406,7 +406,7 @@ class Batched:
         Parameters
         ----------
         label : str, optional
-            Written first, as ``label = `` (on a line of its own for a batch).
+            Written first, followed by `` =`` and a space (or, for a batch, a new line).
         file : file-like, optional
             Where to print (anything with ``write``); standard output by default.
 

@@ -246,7 +246,7 @@ class Quaternion(Batched):
         return Batched.__eq__(self, other)
 
     def isclose(self, other: object, atol: float | None = None) -> Any:
-        """Whether each quaternion is within ``atol`` of ``other``'s (:meth:`Batched.isclose`).
+        """Whether each quaternion is within ``atol`` of ``other``'s: ``max |q1 - q2| <= atol``.
 
         Between a Quaternion and a UnitQuaternion the entries are compared (``q`` and
         ``-q`` differ); between two unit quaternions ``q`` and ``-q`` are one rotation.
@@ -256,7 +256,7 @@ class Quaternion(Batched):
         other : Quaternion or UnitQuaternion
             Batch shapes broadcast.
         atol : float, optional
-            As for :meth:`posekit._pose.Batched.isclose`.
+            Default 1e-10 (float64) or 1e-5 (float32), as for :meth:`posekit.SO3.isclose`.
 
         Returns
         -------

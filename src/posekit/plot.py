@@ -404,7 +404,7 @@ def trplot(
 
 
 def default_length(T: object) -> float:
-    """The axis length :func:`trplot` and :func:`tranimate` draw when given none.
+    """The axis length :func:`~posekit.plot.trplot` and ``tranimate`` draw when given none.
 
     A fifth of the largest side of the box around the origins of the poses, and at least 1:
     unit axes for frames within 5 units of each other, longer ones in a larger scene.
