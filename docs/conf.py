@@ -78,4 +78,3 @@ html_theme = "furo"
 html_title = f"posekit {release}"
 html_static_path: list[str] = []
 html_show_sourcelink = False
-

@@ -395,7 +395,7 @@ def test_fix_takes_a_matrix_just_within_its_limit() -> None:
 def test_atol_is_the_tolerance_of_matrix_terms() -> None:
     off = pk.rotx(0.3) * (1 + 2e-7)  # max |R^T R - I| = 4e-7
     r = show_json("matrix", *fmt(off))
-    assert r["matrix"] == pk.r2t(off).tolist()  # within the default 1e-6: taken as given
+    assert r["matrix"] == pk.r2t(off).tolist()  # within the default 2e-6: taken as given
     assert not any(n.startswith("matrix") for n in r["notes"])
     assert "max |R^T R - I| = 4e-07" in failure(["show", "matrix", *fmt(off), "--atol", "1e-7"])
     values = words("0.7071 -0.7071 0 0.7071 0.7071 0 0 0 1")  # max |R^T R - I| = 1.9e-5
@@ -408,7 +408,7 @@ def test_atol_is_the_tolerance_of_matrix_terms() -> None:
     np.testing.assert_allclose(r["rpy_xyz"], [0, 0, math.pi / 4], atol=1e-15)
     np.testing.assert_allclose(r["quat_sxyz"], pk.r2q(pk.trnorm(R)), atol=1e-15)
     assert r["notes"][0] == (
-        "matrix: max |R^T R - I| = 1.9e-05 is within --atol 0.0001 but not 1e-06: "
+        "matrix: max |R^T R - I| = 1.9e-05 is within --atol 0.0001 but not 2e-06: "
         "the angles and the quaternion are those of the nearest rotation"
     )
 

@@ -18,7 +18,7 @@ from .core.angvec import tr2angvec
 from .core.euler import lock_tol, tr2eul
 from .core.lie import trlog
 from .core.quaternions import q2xyzw, r2q
-from .core.rotations import isrot, rotation_error, trnorm
+from .core.rotations import ATOL64, isrot, rotation_error, trnorm
 from .core.rpy import tr2rpy
 from .core.transforms import t2r
 
@@ -27,8 +27,8 @@ __all__ = ["ATOL", "DIGITS", "NEAR", "as_json", "num", "report", "text"]
 #: A representation is reported "near" a singularity within this many radians of it.
 NEAR = 1e-6
 #: Default of ``--atol``: a ``matrix`` is a rotation when ``|RᵀR - I| <= ATOL`` elementwise
-#: and ``det R > 0``, the library's default tolerance for float64 (the readers refuse more).
-ATOL = 1e-6
+#: and ``det R > 0``: the library's default validity tolerance for float64.
+ATOL = ATOL64
 #: Significant digits of the printed matrix and translation (six can miss 1e-6 in RᵀR).
 DIGITS = 9
 

@@ -24,7 +24,6 @@ from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe
 from ._pose import (
     Batched,
     check_flag,
-    check_rotations,
     first_bad,
     is_scipy_rotation,
     owned_copy,
@@ -76,7 +75,7 @@ def quaternion_data(
     if isinstance(x, Quaternion):
         return x.A, x._double_cover
     if isinstance(x, Rotations):  # SO3, SE3: the rotation part
-        return r2q(x._rotation()), True
+        return r2q(x._rotation(), check=False), True
     if isinstance(x, Batched):
         raise TypeError(
             f"q: expected an array of shape (..., 4) or (..., 3, 3), got a {describe(x)}"
@@ -86,9 +85,7 @@ def quaternion_data(
         return xyzw2q(np.asarray(xyzw, dtype=np.float64)), True
     a = as_real(stacked(x, Quaternion), "q", finite=False)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        if check:
-            check_rotations(as_real(a, "R"), "R", atol)
-        return r2q(a), True
+        return r2q(a, check=check, atol=atol), True
     if check:
         as_real(a, "q")
     if a.ndim < 1 or a.shape[-1] != 4:

@@ -268,7 +268,7 @@ class MatrixPose(Rotations):
         >>> SE3.Trans(1, 2, 3).log(twist=True)
         array([1., 2., 3., 0., 0., 0.])
         """
-        return trlog(self._data, twist)
+        return trlog(self._data, twist, check=False)
 
     def interp(self: _M, other: object = None, s: object = None, *, n: int | None = None) -> _M:
         """Interpolate along the geodesic: rotation by slerp, translation linearly.
@@ -396,7 +396,7 @@ class MatrixPose(Rotations):
     # -- text and plots -------------------------------------------------------------------
 
     def _str_lines(self, flat: FloatArray) -> list[str]:
-        return trprint(flat, file=None).split("\n")
+        return trprint(flat, file=None, check=False).split("\n")
 
     def plot(self, **kwargs: Any) -> Any:
         """Draw the frame of each pose with :func:`posekit.plot.trplot` (needs matplotlib).
@@ -460,7 +460,7 @@ class SO3(MatrixPose):
         (:func:`~posekit.isrot`). False skips this (and the finiteness check): the
         constructor then costs one array copy.
     atol : float, optional
-        Tolerance of the check; default 1e-10 (float64) or 1e-5 (float32).
+        Tolerance of the check; default 2e-6 (float64) or 1e-4 (float32).
 
     Raises
     ------
@@ -565,7 +565,7 @@ class SO3(MatrixPose):
         >>> print(SO3.Rz(90, unit="deg").UnitQuaternion())
         0.7071 << 0, 0, 0.7071 >>
         """
-        return UnitQuaternion._wrap(r2q(self._data))
+        return UnitQuaternion._wrap(r2q(self._data, check=False))
 
     def to_scipy(self) -> Any:
         """A ``scipy.spatial.transform.Rotation`` of the same batch shape (imports scipy).
@@ -585,7 +585,7 @@ class SO3(MatrixPose):
         True
         """
         Rotation = scipy_rotation()
-        return Rotation.from_quat(q2xyzw(r2q(self._data)))
+        return Rotation.from_quat(q2xyzw(r2q(self._data, check=False)))
 
     @classmethod
     def from_scipy(cls, rotation: Any) -> SO3:
