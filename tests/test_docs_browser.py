@@ -151,3 +151,40 @@ def test_search_finds_tr2eul(site: str, page: Any) -> None:
     hit.wait_for(timeout=15_000)
     assert "functions-core-euler" in (hit.get_attribute("href") or "")
     _shot(page, "search-tr2eul")
+
+
+def test_quaternion_guide_runs_the_toolbox_lines(site: str, page: Any) -> None:
+    page.goto(f"{site}/guide/quaternions.html")
+    heading = page.get_by_role("heading", name="quaternion objects")
+    assert heading.count() == 1
+    text = page.inner_text("article")
+    assert "q = Quaternion(R)" in text
+    assert "q.plot()" in text
+    assert "0.9689 < 0, 0, 0.2474 >" in text  # print(q), printed by the build
+    assert page.locator("img").count() >= 1  # the frame drawn by q.plot()
+    assert _broken_images(page) == []
+    heading.scroll_into_view_if_needed()
+    _shot(page, "guide-quaternions")
+
+
+def test_migration_page_shows_the_interp_refusal(site: str, page: Any) -> None:
+    page.goto(f"{site}/migration-scipy.html")
+    assert "pass n=5 or s=np.linspace(0, 1, 5)" in page.content()
+    _shot(page, "migration-scipy")
+    page.goto(f"{site}/migration-spatialmath.html")
+    assert "T.interp(T1, n=10)" in page.inner_text("article")
+    _shot(page, "migration-spatialmath")
+
+
+def test_accuracy_page(site: str, page: Any) -> None:
+    page.goto(f"{site}/accuracy.html")
+    assert page.locator("table").count() >= 1
+    assert "python -m benchmarks --accuracy" in page.inner_text("article")
+    _shot(page, "accuracy")
+
+
+def test_unitquaternion_api_page(site: str, page: Any) -> None:
+    page.goto(f"{site}/api/class-UnitQuaternion.html")
+    for member in ("angle", "SO3", "SE3", "interp", "printline", "norm", "plot"):
+        assert page.locator(f"[id='posekit.UnitQuaternion.{member}']").count() == 1, member
+    _shot(page, "api-unitquaternion")
