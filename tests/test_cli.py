@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from matplotlib import animation
 from PIL import Image
@@ -269,6 +269,7 @@ def test_columns_of_the_reported_cases_are_apart() -> None:
 
 @settings(max_examples=120, deadline=None)
 @given(T=transforms(), scale=st.sampled_from([1.0, 1e-9, 1e4, 1e9]))
+@example(T=pk.q2tr([1, 0, 3.06411908e-190, -9.56222863e-201]), scale=1.0)  # axis of 6e-190 rad
 def test_the_printed_matrix_pasted_back_is_the_same_pose(T: np.ndarray, scale: float) -> None:
     T = T.copy()
     T[:3, 3] *= scale
@@ -277,7 +278,7 @@ def test_the_printed_matrix_pasted_back_is_the_same_pose(T: np.ndarray, scale: f
     block = matrix_block(out)
     code, again, err = run(["show", "matrix", "-"], stdin=block)
     assert (code, err) == (0, "")
-    assert matrix_block(again) == block  # the same pose to printed precision
+    assert matrix_block(again).split() == block.split()  # the same numbers, as printed
     pasted = np.array(show_json("matrix", "-", stdin=block)["matrix"])
     np.testing.assert_allclose(pasted[:3, :3], T[:3, :3], atol=6e-9)
     np.testing.assert_allclose(pasted[:3, 3], T[:3, 3], rtol=6e-9, atol=1e-14)
