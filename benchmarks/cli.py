@@ -11,7 +11,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import accuracy, cases_batch, cases_single, machine
+from . import accuracy, backends, backends_libs, cases_batch, cases_single, machine
 from .registry import LABELS, LIBS, Case
 from .report import Run, as_json, markdown
 from .runner import Result, run_case, run_sweep
@@ -59,7 +59,17 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         f"{DEFAULT_ACCURACY.relative_to(machine.ROOT)} (or --output); with --quick, "
         f"{QUICK_RANDOM} random rotations instead of {accuracy.RANDOM}",
     )
+    p.add_argument(
+        "--backends",
+        action="store_true",
+        help="posekit on PyTorch and JAX against roma, kornia, pypose, scipy's array-API "
+        "mode and jaxlie: speed and gradients, written to docs/backends-benchmarks.md and "
+        "docs/backends-accuracy.md (or into the directory --output); --libs from: "
+        + ", ".join(backends_libs.BY_KEY),
+    )
     args = p.parse_args(argv)
+    if args.backends:
+        return _backends_libs(p, args)
     if args.libs:
         libs = tuple(s.strip() for s in args.libs.split(","))
         unknown = [lib for lib in libs if lib not in LIBS]
@@ -68,6 +78,19 @@ def parse(argv: Sequence[str] | None) -> argparse.Namespace:
         args.libs = tuple(lib for lib in LIBS if lib in libs)
     else:
         args.libs = LIBS
+    return args
+
+
+def _backends_libs(p: argparse.ArgumentParser, args: argparse.Namespace) -> argparse.Namespace:
+    if args.libs:
+        libs = tuple(s.strip() for s in args.libs.split(","))
+        unknown = [lib for lib in libs if lib not in backends_libs.BY_KEY]
+        if unknown:
+            p.error(
+                f"--libs: unknown {', '.join(unknown)}; choose from "
+                + ", ".join(backends_libs.BY_KEY)
+            )
+        args.libs = libs
     return args
 
 
@@ -154,6 +177,8 @@ def run_accuracy(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
+    if args.backends:
+        return backends.run(args.quick, _command(), _now(), args.libs, args.output)
     if args.accuracy:
         return run_accuracy(args)
     run = execute(args)
