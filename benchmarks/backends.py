@@ -239,6 +239,7 @@ def accuracy_markdown(rows: list[Row], command: str, date: str, seconds: float) 
         "Speed: [backends-benchmarks.md](backends-benchmarks.md).",
     )
     lines += [_ACCURACY_INTRO, ""]
+    lines += _accuracy_columns(rows, cols)
     pts = bp.points()
     dtypes = [d for d in ("float32", "float64") if any(r.get("dtype") == d for r in rows)]
     for op in bl.ACCURACY_OPS:
@@ -267,6 +268,22 @@ def accuracy_markdown(rows: list[Row], command: str, date: str, seconds: float) 
     lines += ["", "## Not measured, and why", ""]
     lines += _problems(rows) + _grad_failures(rows) or ["Every column ran."]
     return "\n".join([*lines, ""])
+
+
+def _accuracy_columns(rows: list[Row], cols: list[tuple[str, str]]) -> list[str]:
+    calls: dict[tuple[str, str], str] = {}
+    for r in rows:
+        if r.get("call"):
+            calls.setdefault((r["lib"], r["op"]), r["call"])
+    keys = list(dict.fromkeys(k for k, _ in cols))
+    lines = ["| column | version | " + " | ".join(bl.ACCURACY_OPS) + " |"]
+    lines.append("|---|---|" + "---|" * len(bl.ACCURACY_OPS))
+    for k in keys:
+        lib = bl.BY_KEY[k]
+        cells = [f"`{calls[k, op]}`" if (k, op) in calls else "—" for op in bl.ACCURACY_OPS]
+        lines.append(f"| {lib.label} | {bl.version(lib.dist)} | " + " | ".join(cells) + " |")
+    notes = [f"- {bl.BY_KEY[k].label}: {bl.BY_KEY[k].note}" for k in keys if bl.BY_KEY[k].note]
+    return [*lines, "", *notes, ""]
 
 
 def _angles(r: Row | None, p: bp.Point) -> str:

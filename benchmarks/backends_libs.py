@@ -68,6 +68,7 @@ class Lib:
     dist: str
     ops: Callable[[], dict[str, Op]]
     jit: bool = False  # JAX: the timed call is ``jax.jit`` of the op
+    timed: bool = True  # False: in the accuracy tables only
     note: str = ""
     extra: tuple[str, ...] = field(default=())  # more modules it needs
 
@@ -179,11 +180,13 @@ def _pypose() -> dict[str, Op]:
     }
 
 
-def _scipy() -> dict[str, Op]:
+def _scipy(assume_valid: bool = True) -> dict[str, Op]:
     from scipy.spatial.transform import Rotation
 
     def m(R: Any) -> Any:
-        return Rotation.from_matrix(R, assume_valid=True)
+        return Rotation.from_matrix(R, assume_valid=assume_valid)
+
+    fm = "Rotation.from_matrix(R, assume_valid=True)" if assume_valid else "Rotation.from_matrix(R)"
 
     def q(v: Any) -> Any:
         return Rotation.from_quat(v, scalar_first=True)
@@ -191,7 +194,7 @@ def _scipy() -> dict[str, Op]:
     return {
         "m2q": Op(
             lambda R: m(R).as_quat(scalar_first=True),
-            "Rotation.from_matrix(R, assume_valid=True).as_quat(scalar_first=True)",
+            f"{fm}.as_quat(scalar_first=True)",
         ),
         "q2m": Op(
             lambda v: q(v).as_matrix(), "Rotation.from_quat(q, scalar_first=True).as_matrix()"
@@ -203,12 +206,10 @@ def _scipy() -> dict[str, Op]:
         "exp": Op(
             lambda rv: Rotation.from_rotvec(rv).as_matrix(), "Rotation.from_rotvec(rv).as_matrix()"
         ),
-        "log": Op(
-            lambda R: m(R).as_rotvec(), "Rotation.from_matrix(R, assume_valid=True).as_rotvec()"
-        ),
+        "log": Op(lambda R: m(R).as_rotvec(), f"{fm}.as_rotvec()"),
         "rpy": Op(
             lambda R: m(R).as_euler("ZYX"),
-            "Rotation.from_matrix(R, assume_valid=True).as_euler('ZYX')",
+            f"{fm}.as_euler('ZYX')",
             post=reverse3,
         ),
     }
@@ -251,6 +252,16 @@ LIBS = (
         _scipy,
         note="SCIPY_ARRAY_API=1, set before scipy is imported",
     ),
+    Lib(
+        "scipy.torch.default",
+        "scipy on torch, from_matrix default",
+        "torch",
+        "scipy",
+        "scipy",
+        partial(_scipy, False),
+        timed=False,
+        note="accuracy only: Rotation.from_matrix(R) without assume_valid (it orthogonalises)",
+    ),
     Lib("pytorch3d", "pytorch3d", "torch", "pytorch3d.transforms", "pytorch3d", dict, note=_NO_P3D),
     Lib("posekit.jax", "posekit on JAX (jit)", "jax", "posekit", "posekit", _posekit, jit=True),
     Lib("jaxlie", "jaxlie (jit)", "jax", "jaxlie", "jaxlie", _jaxlie, jit=True),
@@ -262,6 +273,16 @@ LIBS = (
         "scipy",
         _scipy,
         note="SCIPY_ARRAY_API=1; eager (a Rotation cannot cross a jit boundary)",
+    ),
+    Lib(
+        "scipy.jax.default",
+        "scipy on JAX, from_matrix default",
+        "jax",
+        "scipy",
+        "scipy",
+        partial(_scipy, False),
+        timed=False,
+        note="accuracy only: Rotation.from_matrix(R) without assume_valid (it orthogonalises)",
     ),
     Lib("posekit.numpy", "posekit on NumPy", "numpy", "posekit", "posekit", _posekit),
 )

@@ -148,7 +148,7 @@ def speed(
 ) -> list[dict[str, Any]]:
     fw = Framework(framework)
     data = random_inputs(np.random.default_rng(SEED), n)
-    libs = _libs(framework, keys)
+    libs = [lib for lib in _libs(framework, keys) if lib.timed]
     out: list[dict[str, Any]] = []
     posekit_np = BY_KEY["posekit.numpy"].ops()
     refs = {op: posekit_np[op].full(*(data[a] for a in ARGS[op])) for op in SPEED_OPS}
@@ -280,7 +280,7 @@ def _accuracy_row(
 
         modes["jit"] = jax.jit(op.full)
     for mode, f in modes.items():
-        row: dict[str, Any] = {"lib": lib.key, "op": opname, "point": p.label}
+        row: dict[str, Any] = {"lib": lib.key, "op": opname, "point": p.label, "call": op.text}
         row.update(dtype=dtype, mode=mode, status="ok")
         rows.append(row)
         try:

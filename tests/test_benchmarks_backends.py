@@ -226,3 +226,13 @@ def test_quick_run_with_a_peer_writes_both_pages(tmp_path: Path) -> None:
     table = acc[acc.index("## matrix → roll-pitch-yaw (ZYX), float64") :]
     lock = next(line for line in table.splitlines() if line.startswith("| rpy pitch 90° |"))
     assert "NaN/inf grad" in lock  # roma's gradient at the gimbal lock
+
+
+def test_accuracy_only_columns_are_not_timed_and_numpy_runs_beside_torch() -> None:
+    torch_side = [lib.key for lib in backends_measure._libs("torch", None)]
+    assert "posekit.numpy" in torch_side
+    assert "scipy.torch.default" in torch_side
+    timed = [lib.key for lib in backends_measure._libs("torch", None) if lib.timed]
+    assert "scipy.torch.default" not in timed
+    assert "posekit.torch" in timed
+    assert "posekit.numpy" not in [lib.key for lib in backends_measure._libs("jax", None)]
