@@ -172,6 +172,11 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
         for n in (3, 6)
         for inv in (False, True)
     },
+    "qmean": (pk.qmean, (_quats(),), {}),
+    "qmean-weights": (pk.qmean, (_quats(), RNG.uniform(size=N)), {}),
+    "qmean-axis": (pk.qmean, (RNG.normal(size=(2, N, 4)),), {"axis": 1}),
+    "trmean": (pk.trmean, (_transforms(),), {}),
+    "trmean-R-weights": (pk.trmean, (_rotations(), RNG.uniform(size=N)), {}),
 }
 
 #: functions returning a tuple of arrays

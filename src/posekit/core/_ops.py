@@ -465,6 +465,12 @@ class GenericOps:
             self.bad = other.bad if self.bad is None else (self.bad | other.bad)
         self.traced = self.traced or other.traced
 
+    def reduce(self, shape: tuple[int, ...], axes: tuple[int, ...]) -> None:
+        """For a reduction over ``axes`` of a batch of ``shape`` (means): a traced refusal
+        of any pose reduced makes the whole reduced output NaN."""
+        if self.bad is not None:
+            self.bad = self.xp.any(self.xp.broadcast_to(self.bad, shape), axis=axes)
+
     def out(self, result: Any, trailing: int) -> Any:
         """``result`` with NaN in the poses a traced value check refused."""
         if self.bad is None:

@@ -30,10 +30,10 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, Ops, ScalarOps, generic_in, other
+from ._ops import ArrayOps, GenericOps, Ops, ScalarOps, generic_in, other
 from .angvec import tr2angvec
-from .quaternions import q2r, qunit, r2q, shepperd_select
-from .rotations import check_poses, check_rotations, generic_rotation_in
+from .quaternions import _r_entries, _x_quat, q2r, qunit, r2q, shepperd_select
+from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
@@ -78,6 +78,58 @@ def _axes(axis: object, ndim: int) -> tuple[int, ...]:
     return (int(axis) % ndim,)
 
 
+def _x_weights(ops: GenericOps, weights: object, shape: tuple[int, ...], axes: Any) -> Any:
+    xp = ops.xp
+    if weights is None:
+        return xp.ones(shape, dtype=ops.dtype, device=ops.device)
+    w, o = generic_in(weights, xp, "weights", ())
+    ops.merge(o)
+    w = xp.broadcast_to(xp.astype(w, ops.dtype), shape)
+    ops.refuse(w < 0.0, "weights: expected non-negative weights, got a negative one")
+    top = xp.max(w, axis=axes, keepdims=True)
+    ops.refuse(top == 0.0, "weights: expected weights that are not all zero")
+    return w / ops.where(top == 0.0, 1.0, top)  # a positive factor changes nothing
+
+
+def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple[Any, ...]:
+    """The chordal mean of the unit quaternions ``u`` (..., 4) on the generic path, with
+    the weights and the axes it reduced."""
+    xp = ops.xp
+    axes = _axes(axis, u.ndim - 1)
+    _nonempty(tuple(u.shape[:-1]), axes, "q", "quaternion")
+    w = _x_weights(ops, weights, tuple(u.shape[:-1]), axes)
+    ops.reduce(tuple(u.shape[:-1]), axes)
+    M = xp.sum(w[..., None, None] * u[..., :, None] * u[..., None, :], axis=axes)
+    vals, vecs = xp.linalg.eigh(M)
+    tol = 1e-12 if xp.finfo(ops.dtype).bits == 64 else 1e-5
+    ops.refuse(
+        vals[..., 3] - vals[..., 2] <= tol * ops.abs(vals[..., 3]),
+        "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
+        "rotations 180 degrees apart)",
+    )
+    m = vecs[..., :, 3]
+    return ops.where(m[..., :1] < 0.0, -m, m), w, axes
+
+
+def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) -> Any:
+    c, n2, ops = _x_quat(xp, q)
+    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
+    f = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    return ops.out(_x_qmean_of(ops, ops.stack([e * f for e in c]), weights, axis)[0], 1)
+
+
+def _x_trmean(xp: Any, T: object, weights: object = None, axis: object = None) -> Any:
+    r, ops, a = generic_rotation_in(xp, T, "T", True, None)
+    q = ops.stack(shepperd_select(r, ops))
+    m, w, axes = _x_qmean_of(ops, q, weights, axis)
+    w0, x0, y0, z0 = (m[..., k] for k in range(4))
+    e = _r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))
+    if a.shape[-1] == 3:
+        return ops.out(ops.assemble(e, 3), 2)
+    t = [xp.sum(w * a[..., k, 3], axis=axes) / xp.sum(w, axis=axes) for k in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(t)), 4), 2)
+
+
 def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     """Chordal L2 mean of unit quaternions, blind to their signs, with ``s >= 0``.
 
@@ -117,6 +169,8 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     >>> bool(np.allclose(pk.qmean(q), [1, 0, 0, 0], atol=1e-15))
     True
     """
+    if type(q) is not np.ndarray and (xp := other(q, weights)) is not None:
+        return _x_qmean(xp, q, weights, axis)
     a = as_shaped(q, "q", (4,))
     axes = _axes(axis, a.ndim - 1)
     _nonempty(a.shape[:-1], axes, "q", "quaternion")
@@ -166,6 +220,10 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     >>> bool(np.allclose(pk.trmean(T), pk.transl(1, 0, 0) @ pk.trotx(0.2), atol=1e-15))
     True
     """
+    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+        return _x_trmean(xp, T, weights, axis)
+    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+        return _x_trmean(xp, T, weights, axis)
     R = as_rotation_part(T, "T")
     axes = _axes(axis, R.ndim - 2)
     _nonempty(R.shape[:-2], axes, "T", "pose")
