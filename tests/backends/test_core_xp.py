@@ -253,6 +253,14 @@ def test_isrot(xp: Any) -> None:
     assert not bool(xp.call(pk.isrot, xp.asarray(np.eye(4))))
 
 
+def test_ishom(xp: Any) -> None:
+    T = _transforms(4)
+    T[1, 3, 0] = 0.1  # a bad bottom row
+    T[2, :3, :3] = np.diag([1.0, 1.0, -1.0])  # a reflection
+    np.testing.assert_array_equal(np.asarray(xp.call(pk.ishom, xp.asarray(T))), pk.ishom(T))
+    assert not bool(xp.call(pk.ishom, xp.asarray(np.eye(3))))
+
+
 def _not_rotation() -> np.ndarray:
     R = _rotations(4)
     R[1] = np.diag([1.0, 1.0, -1.0])  # a reflection

@@ -21,7 +21,7 @@ import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
 from ._ops import as_points, assemble, blockwise, cols, generic_in, other, single_vector
-from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
+from .rotations import atol_value, default_atol, elementary, generic_tol, hom_entries, isrot
 
 __all__ = [
     "homtrans",
@@ -424,6 +424,18 @@ def homtrans(T: object, points: object) -> FloatArray:
     return out
 
 
+def _x_ishom(xp: Any, T: object, atol: float | None = None) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] != (4, 4):
+        return xp.zeros(shape[:-2] if len(shape) >= 2 else (), dtype=xp.bool)
+    a, ops = generic_in(T, xp, "T", (4, 4), finite=False)
+    tol = generic_tol(ops, atol)
+    one = (0.0, 0.0, 0.0, 1.0)
+    last = [ops.abs(a[..., 3, k] - one[k]) <= tol for k in range(4)]
+    fin = xp.all(xp.isfinite(a[..., :3, 3]), axis=-1)
+    return isrot(a[..., :3, :3], tol) & last[0] & last[1] & last[2] & last[3] & fin
+
+
 def ishom(T: object, atol: float | None = None) -> Any:
     """Whether matrices are rigid transforms: a valid rotation part and bottom row (0, 0, 0, 1).
 
@@ -455,6 +467,8 @@ def ishom(T: object, atol: float | None = None) -> Any:
     >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T)), pk.ishom(pk.rotx(0.3))
     (True, False, False)
     """
+    if type(T) is not np.ndarray and (xp := other(T, atol)) is not None:
+        return _x_ishom(xp, T, atol)
     tol_opt = atol_value(atol)
     try:
         a = as_shaped(T, "T", (4, 4), finite=False)
