@@ -172,6 +172,16 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
         for n in (3, 6)
         for inv in (False, True)
     },
+    "screw2tw": (
+        pk.screw2tw,
+        (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3)), RNG.normal(size=N)),
+        {},
+    ),
+    "screw2tw-inf": (
+        pk.screw2tw,
+        (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3)), np.array([np.inf, 0, 1, np.inf, 2])),
+        {},
+    ),
     "qmean": (pk.qmean, (_quats(),), {}),
     "qmean-weights": (pk.qmean, (_quats(), RNG.uniform(size=N)), {}),
     "qmean-axis": (pk.qmean, (RNG.normal(size=(2, N, 4)),), {"axis": 1}),
@@ -184,6 +194,11 @@ TUPLES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "tr2rt": (pk.tr2rt, (_transforms(),), {}),
     "tr2angvec": (pk.tr2angvec, (_rotations(),), {}),
     "tr2angvec-deg": (pk.tr2angvec, (_rotations(),), {"unit": "deg"}),
+    "tw2screw": (
+        pk.tw2screw,
+        (np.vstack([[1.0, 2.0, 3.0, 0, 0, 0], RNG.normal(size=(N, 6))]),),
+        {},
+    ),
 }
 
 

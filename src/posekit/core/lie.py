@@ -685,6 +685,47 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, False, inv)
 
 
+def _x_screw2tw(xp: Any, a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Any:
+    av, ops = generic_in(a, xp, "a", (3,))
+    c = cols(av, 3)
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    ops.refuse(n2 == 0.0, "a: expected a non-zero direction, got a zero vector")
+    n = ops.sqrt(ops.where(n2 == 0.0, 1.0, n2))
+    w = [e / n for e in c]
+    p = [ops.const(float(e)) for e in q] if isinstance(q, (tuple, list)) else None
+    if p is None:
+        pv, o = generic_in(q, xp, "q", (3,))
+        ops.merge(o)
+        p = cols(pv, 3)
+    if isinstance(pitch, (int, float)):
+        h = ops.const(float(pitch))
+    else:
+        h, o = generic_in(pitch, xp, "pitch", (), finite=False)
+        ops.merge(o)
+    ops.refuse(xp.isnan(h) | (h == -math.inf), "pitch: expected a number or +inf")
+    prismatic = h == math.inf
+    hs = ops.where(prismatic, 0.0, h)
+    helical = [x + hs * y for x, y in zip(_cross(p, w), w, strict=True)]
+    v = [ops.where(prismatic, y, x) for x, y in zip(helical, w, strict=True)]
+    return ops.out(ops.stack([*v, *(ops.where(prismatic, 0.0, y) for y in w)]), 1)
+
+
+def _x_tw2screw(xp: Any, S: object) -> tuple[Any, Any, Any]:
+    x, ops = generic_in(S, xp, "S", (6,))
+    c = cols(x, 6)
+    v, w = c[:3], c[3:]
+    nw2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+    rot = nw2 > 0.0
+    safe = ops.sqrt(ops.where(rot, nw2, 1.0))  # the double where: no 0/0 for ω = 0
+    nv2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    nv = ops.where(nv2 > 0.0, ops.sqrt(ops.where(nv2 > 0.0, nv2, 1.0)), 0.0)
+    u = [e / safe for e in w]
+    theta = ops.where(rot, safe, nv)
+    pitch = ops.where(rot, (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / safe, math.inf)
+    pole = ops.stack([ops.where(rot, e / safe, 0.0) for e in _cross(u, v)])
+    return ops.out(theta, 0), ops.out(pitch, 0), ops.out(pole, 1)
+
+
 def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> FloatArray:
     """The unit twist ``(v, ω)`` of a screw: axis direction a through the point q.
 
@@ -717,6 +758,8 @@ def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Flo
     >>> pk.screw2tw([0, 0, 2], pitch=np.inf)  # prismatic along z
     array([0., 0., 1., 0., 0., 0.])
     """
+    if type(a) is not np.ndarray and (xp := other(a, q, pitch)) is not None:
+        return _x_screw2tw(xp, a, q, pitch)
     w = np.stack(unit_rows(as_shaped(a, "a", (3,)), "a", "direction"), axis=-1)
     p = as_shaped(q, "q", (3,))
     h = as_real(pitch, "pitch", finite=False)
@@ -755,6 +798,8 @@ def tw2screw(S: object) -> tuple[Any, Any, FloatArray]:
     >>> float(theta), float(pitch), pole + 0.0
     (1.0, 0.5, array([1., 0., 0.]))
     """
+    if type(S) is not np.ndarray and (xp := other(S)) is not None:
+        return _x_tw2screw(xp, S)
     x = as_shaped(S, "S", (6,))
     v, w = x[..., :3], x[..., 3:]
     nw = row_norms(w)
