@@ -182,6 +182,8 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
         (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3)), np.array([np.inf, 0, 1, np.inf, 2])),
         {},
     ),
+    "trnorm": (pk.trnorm, (_rotations() + 1e-3 * RNG.normal(size=(N, 3, 3)),), {}),
+    "trnorm-T": (pk.trnorm, (_transforms() + 1e-3 * RNG.normal(size=(N, 4, 4)),), {}),
     "qmean": (pk.qmean, (_quats(),), {}),
     "qmean-weights": (pk.qmean, (_quats(), RNG.uniform(size=N)), {}),
     "qmean-axis": (pk.qmean, (RNG.normal(size=(2, N, 4)),), {"axis": 1}),

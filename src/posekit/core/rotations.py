@@ -630,6 +630,27 @@ def isrot(R: object, atol: float | None = None) -> Any:
     return ok if ok.ndim else bool(ok)
 
 
+def _x_trnorm(xp: Any, R: object) -> Any:
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"R: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
+    a, ops = generic_in(R, xp, "R", shape[-2:])
+    mm = xp.matmul
+    u, sv, vt = xp.linalg.svd(a[..., :3, :3])
+    ops.refuse(
+        sv[..., 1] <= 1e-12 * sv[..., 0],
+        "R: a matrix has rank below 2; it has no unique nearest rotation",
+    )
+    d = xp.sign(xp.linalg.det(mm(u, vt)))
+    u = xp.concat([u[..., :, :2], u[..., :, 2:] * d[..., None, None]], axis=-1)
+    q = mm(u, vt)
+    q = 1.5 * q - 0.5 * mm(q, mm(xp.matrix_transpose(q), q))
+    if shape[-1] == 3:
+        return ops.out(q, 2)
+    e = [q[..., i, j] for i in range(3) for j in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(a[..., k, 3] for k in range(3))), 4), 2)
+
+
 def trnorm(R: object) -> FloatArray:
     """The nearest proper rotation (Frobenius norm) to each matrix.
 
@@ -656,6 +677,8 @@ def trnorm(R: object) -> FloatArray:
     >>> bool(np.allclose(pk.trnorm(1.01 * pk.rotx(0.3)), pk.rotx(0.3), atol=1e-15))
     True
     """
+    if type(R) is not np.ndarray and (xp := other(R)) is not None:
+        return _x_trnorm(xp, R)
     a = as_real(R, "R")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         out = a.copy()
