@@ -30,10 +30,10 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, Ops, ScalarOps
+from ._ops import ArrayOps, GenericOps, Ops, ScalarOps, generic_in, other
 from .angvec import tr2angvec
-from .quaternions import q2r, qunit, r2q
-from .rotations import check_poses, check_rotations
+from .quaternions import _r_entries, _x_quat, q2r, qunit, r2q, shepperd_select
+from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 
@@ -78,6 +78,58 @@ def _axes(axis: object, ndim: int) -> tuple[int, ...]:
     return (int(axis) % ndim,)
 
 
+def _x_weights(ops: GenericOps, weights: object, shape: tuple[int, ...], axes: Any) -> Any:
+    xp = ops.xp
+    if weights is None:
+        return xp.ones(shape, dtype=ops.dtype, device=ops.device)
+    w, o = generic_in(weights, xp, "weights", ())
+    ops.merge(o)
+    w = xp.broadcast_to(xp.astype(w, ops.dtype), shape)
+    ops.refuse(w < 0.0, "weights: expected non-negative weights, got a negative one")
+    top = xp.max(w, axis=axes, keepdims=True)
+    ops.refuse(top == 0.0, "weights: expected weights that are not all zero")
+    return w / ops.where(top == 0.0, 1.0, top)  # a positive factor changes nothing
+
+
+def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple[Any, ...]:
+    """The chordal mean of the unit quaternions ``u`` (..., 4) on the generic path, with
+    the weights and the axes it reduced."""
+    xp = ops.xp
+    axes = _axes(axis, u.ndim - 1)
+    _nonempty(tuple(u.shape[:-1]), axes, "q", "quaternion")
+    w = _x_weights(ops, weights, tuple(u.shape[:-1]), axes)
+    ops.reduce(tuple(u.shape[:-1]), axes)
+    M = xp.sum(w[..., None, None] * u[..., :, None] * u[..., None, :], axis=axes)
+    vals, vecs = xp.linalg.eigh(M)
+    tol = 1e-12 if xp.finfo(ops.dtype).bits == 64 else 1e-5
+    ops.refuse(
+        vals[..., 3] - vals[..., 2] <= tol * ops.abs(vals[..., 3]),
+        "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
+        "rotations 180 degrees apart)",
+    )
+    m = vecs[..., :, 3]
+    return ops.where(m[..., :1] < 0.0, -m, m), w, axes
+
+
+def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) -> Any:
+    c, n2, ops = _x_quat(xp, q)
+    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
+    f = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    return ops.out(_x_qmean_of(ops, ops.stack([e * f for e in c]), weights, axis)[0], 1)
+
+
+def _x_trmean(xp: Any, T: object, weights: object = None, axis: object = None) -> Any:
+    r, ops, a = generic_rotation_in(xp, T, "T", True, None)
+    q = ops.stack(shepperd_select(r, ops))
+    m, w, axes = _x_qmean_of(ops, q, weights, axis)
+    w0, x0, y0, z0 = (m[..., k] for k in range(4))
+    e = _r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))
+    if a.shape[-1] == 3:
+        return ops.out(ops.assemble(e, 3), 2)
+    t = [xp.sum(w * a[..., k, 3], axis=axes) / xp.sum(w, axis=axes) for k in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(t)), 4), 2)
+
+
 def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     """Chordal L2 mean of unit quaternions, blind to their signs, with ``s >= 0``.
 
@@ -117,6 +169,8 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     >>> bool(np.allclose(pk.qmean(q), [1, 0, 0, 0], atol=1e-15))
     True
     """
+    if type(q) is not np.ndarray and (xp := other(q, weights)) is not None:
+        return _x_qmean(xp, q, weights, axis)
     a = as_shaped(q, "q", (4,))
     axes = _axes(axis, a.ndim - 1)
     _nonempty(a.shape[:-1], axes, "q", "quaternion")
@@ -166,6 +220,10 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     >>> bool(np.allclose(pk.trmean(T), pk.transl(1, 0, 0) @ pk.trotx(0.2), atol=1e-15))
     True
     """
+    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+        return _x_trmean(xp, T, weights, axis)
+    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+        return _x_trmean(xp, T, weights, axis)
     R = as_rotation_part(T, "T")
     axes = _axes(axis, R.ndim - 2)
     _nonempty(R.shape[:-2], axes, "T", "pose")
@@ -188,6 +246,32 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     return out
 
 
+def _x_angdist(xp: Any, A: object, B: object, unit: str = "rad") -> Any:
+    f = unit_factor(unit)
+    a, ops, _ = generic_rotation_in(xp, A, "A", True, None)
+    b, o2, _ = generic_rotation_in(xp, B, "B", True, None)
+    ops.merge(o2)
+    # the entries of Aᵀ B, then the angle of its quaternion (exact near 0 and near π)
+    rel = [sum(a[3 * k + i] * b[3 * k + j] for k in range(3)) for i in range(3) for j in range(3)]
+    w, x, y, z = shepperd_select(rel, ops)
+    n2 = x * x + y * y + z * z
+    pos = n2 > 0.0
+    n = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+    return ops.out(2.0 * ops.atan2(n, w) / f, 0)
+
+
+def _x_angdiff(xp: Any, a: object, b: object = 0.0, unit: str = "rad") -> Any:
+    half = math.pi if unit == "rad" else math.pi / unit_factor(unit)
+    arrays = [x for x in (a, b) if not isinstance(x, (int, float))]
+    ops = generic_in(arrays[0], xp, "a" if arrays[0] is a else "b", ())[1]
+    ta = ops.const(float(a)) if isinstance(a, (int, float)) else generic_in(a, xp, "a", ())[0]
+    tb = ops.const(float(b)) if isinstance(b, (int, float)) else generic_in(b, xp, "b", ())[0]
+    period = 2.0 * half
+    d = xp.remainder(ta, period) - xp.remainder(tb, period)  # exact reductions
+    d = ops.where(d <= -half, d + period, d)
+    return ops.out(ops.where(d > half, d - period, d), 0)
+
+
 def angdist(A: object, B: object, unit: str = "rad") -> Any:
     """Geodesic distance between rotations: the angle of ``Aᵀ B``, in ``[0, π]``.
 
@@ -207,6 +291,10 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     >>> round(float(pk.angdist(pk.rotx(0.1), pk.rotx(0.4))), 15)
     0.3
     """
+    if (type(A) is not np.ndarray or type(B) is not np.ndarray) and (
+        xp := other(A, B, unit)
+    ) is not None:
+        return _x_angdist(xp, A, B, unit)
     ra, rb = as_rotation_part(A, "A"), as_rotation_part(B, "B")
     check_rotations(ra, "A")
     check_rotations(rb, "B")
@@ -249,6 +337,8 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     fa, fb = fast_float(a), fast_float(b)
     if fa is not None and fb is not None and math.isfinite(fa) and math.isfinite(fb):
         return np.float64(_wrapped_difference(fa, fb, half, ScalarOps))
+    if (xp := other(a, b)) is not None:
+        return _x_angdiff(xp, a, b, unit)
     ta, tb = as_real(a, "a"), as_real(b, "b")
     # Python numbers do not promote a float32 array (NumPy's rule for scalars)
     weak: list[Any] = [x if type(x) in (float, int) else y for x, y in ((a, ta), (b, tb))]

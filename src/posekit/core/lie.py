@@ -44,10 +44,14 @@ import numpy as np
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
 from ._ops import (
     ArrayOps,
+    GenericOps,
     Ops,
     ScalarOps,
     assemble,
     blockwise,
+    cols,
+    generic_in,
+    other,
     row_norms,
     scaled,
     single_vector,
@@ -56,8 +60,18 @@ from ._ops import (
 )
 from .angvec import rodrigues
 from .euler import matrix_out
-from .quaternions import shepperd
-from .rotations import ATOL64, check_bottom_rows, default_atol, hom_entries, skew, skewa
+from .quaternions import shepperd, shepperd_select
+from .rotations import (
+    ATOL64,
+    check_bottom_rows,
+    default_atol,
+    generic_rotation_in,
+    generic_tol,
+    hom_entries,
+    skew,
+    skew_entries,
+    skewa,
+)
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 
@@ -226,7 +240,48 @@ def _check_skew(S: FloatArray, name: str) -> None:
 # -- exponential and logarithm -----------------------------------------------------
 
 
-@blockwise((1,))
+def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps]:
+    """:func:`_tangent` for the arrays of namespace ``xp``."""
+    shape = tuple(x.shape)  # type: ignore[attr-defined]
+    if len(shape) >= 2 and shape[-2:] in ((3, 3), (4, 4)):
+        a, ops = generic_in(x, xp, "x", shape[-2:])
+        s = a[..., :3, :3]
+        asym = xp.max(ops.abs(s + xp.matrix_transpose(s)), axis=(-2, -1))
+        tol = 1e-5 if xp.finfo(ops.dtype).bits == 32 else 1e-10
+        big = ops.maximum(ops.const(1.0), xp.max(ops.abs(s), axis=(-2, -1)))
+        ops.refuse(asym > tol * big, "x: expected skew-symmetric matrices (S = -Sᵀ)")
+        c = [a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]]
+        if shape[-1] == 4:
+            ops.refuse(
+                xp.max(ops.abs(a[..., 3, :]), axis=-1) > 0.0,
+                "x: expected an se(3) matrix with bottom row (0, 0, 0, 0)",
+            )
+            c = [a[..., 0, 3], a[..., 1, 3], a[..., 2, 3], *c]
+        return c, ops
+    if len(shape) >= 1 and shape[-1] in (3, 6):
+        a, ops = generic_in(x, xp, "x", shape[-1:])
+        return cols(a, shape[-1]), ops
+    raise ValueError(
+        f"x: expected shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4), got shape {shape}"
+    )
+
+
+def _x_trexp(xp: Any, x: object) -> Any:
+    c, ops = _x_tangent(xp, x)
+    u = c[-3:]
+    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
+    pos = n2 > 0.0  # the double where: sqrt never sees 0, so its gradient stays finite
+    theta = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+    ops.refuse(theta == math.inf, _HUGE)
+    a, b, *bc = _abc(_parts(theta, theta, ops), 1.0, ops, len(c) == 6)
+    r = rodrigues(a, b, *u)
+    if not bc:
+        return ops.out(ops.assemble(r, 3), 2)
+    t = _vmul(u, c[:3], *bc)
+    return ops.out(ops.assemble(hom_entries(r, t), 4), 2)
+
+
+@blockwise((1,), generic=_x_trexp)
 def trexp(x: object) -> FloatArray:
     """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
 
@@ -282,13 +337,40 @@ def _check_bottom_row(a: FloatArray, batch: tuple[int, ...] | None, atol: object
 def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
     """Rotation vector of a unit quaternion with ``s >= 0``, and its angle."""
     w, x, y, z = q
-    n = xp.sqrt(x * x + y * y + z * z)
-    theta = 2.0 * xp.atan2(n, w)
-    k = xp.where(n > 0.0, theta / xp.where(n > 0.0, n, 1.0), 2.0)
+    n2 = x * x + y * y + z * z
+    pos = n2 > 0.0  # the double where: neither sqrt nor the division ever sees 0
+    ns = xp.sqrt(xp.where(pos, n2, 1.0))
+    theta = 2.0 * xp.atan2(xp.where(pos, ns, 0.0), w)
+    k = xp.where(pos, theta / ns, 2.0)
     return (k * x, k * y, k * z), theta
 
 
-@blockwise((2,))
+def _x_trlog(
+    xp: Any, T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
+) -> Any:
+    r, ops, a = generic_rotation_in(xp, T, "T", check, atol)
+    w, theta = _so3_log(shepperd_select(r, ops), ops)
+    if a.shape[-1] == 4:
+        if check:
+            one = (0.0, 0.0, 0.0, 1.0)
+            dev = [ops.abs(a[..., 3, k] - one[k]) for k in range(4)]
+            worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
+            tol = generic_tol(ops, atol)
+            ops.refuse(worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+        v = _vmul(w, [a[..., k, 3] for k in range(3)], -0.5, _d(theta, ops))
+        x, y, z = w
+        if twist:
+            return ops.out(ops.stack((*v, *w)), 1)
+        e = skew_entries(x, y, z)
+        return ops.out(
+            ops.assemble((*e[0:3], v[0], *e[3:6], v[1], *e[6:9], v[2], *(0.0,) * 4), 4), 2
+        )
+    if twist:
+        return ops.out(ops.stack(w), 1)
+    return ops.out(ops.assemble(skew_entries(*w), 3), 2)
+
+
+@blockwise((2,), generic=_x_trlog)
 def trlog(
     T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
 ) -> FloatArray:
@@ -345,6 +427,22 @@ def trlog(
 # -- adjoint and Jacobians ---------------------------------------------------------
 
 
+def _x_tr2adjoint(xp: Any, T: object) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if shape[-2:] == (3, 3):
+        a, ops = generic_in(T, xp, "T", (3, 3))
+        return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], False)
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    r = [[a[..., i, j] for j in range(3)] for i in range(3)]
+    s = skew_entries(a[..., 0, 3], a[..., 1, 3], a[..., 2, 3])
+    tr = [[sum(s[3 * i + k] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    e = [
+        *(x for i in range(3) for x in (*r[i], *tr[i])),
+        *(x for i in range(3) for x in (0.0, 0.0, 0.0, *r[i])),
+    ]
+    return ops.out(ops.assemble(e, 6), 2)
+
+
 def tr2adjoint(T: object) -> FloatArray:
     """Adjoint of SE(3) (6x6) or SO(3) (3x3), for twists ordered ``(v, ω)``.
 
@@ -365,6 +463,8 @@ def tr2adjoint(T: object) -> FloatArray:
     >>> pk.tr2adjoint(pk.transl(1, 0, 0))[1]
     array([ 0.,  1.,  0.,  0.,  0., -1.])
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_tr2adjoint(xp, T)
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         return a.copy()
@@ -442,7 +542,77 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     return out
 
 
-@blockwise((1,))
+def _x_so3_jac(ops: GenericOps, u: list[Any], left: bool, inv: bool) -> Any:
+    theta = _x_norm(ops, u)
+    if inv:
+        a, b = (-0.5 if left else 0.5), _d(theta, ops)
+    else:
+        b1, b = _abc(_parts(theta, theta, ops), 1.0, ops, True)[2:]
+        a = b1 if left else -b1
+    return ops.assemble(rodrigues(a, b, *u), 3)
+
+
+def _x_norm(ops: GenericOps, u: list[Any]) -> Any:
+    """``|u|`` from its square, with the double where at 0 (a finite gradient there)."""
+    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
+    pos = n2 > 0.0
+    return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
+
+
+def _x_q_matrix(ops: GenericOps, rho: list[Any], u: list[Any]) -> Any:
+    """:func:`_q_matrix` on the generic path (φ = u, not rescaled)."""
+    xp = ops.xp
+    theta = _x_norm(ops, u)
+    small, ts, rs, t2, s, h = _parts(theta, theta, ops)
+    hh = 2.0 * h * h
+    one_s = (ts - s) / ts
+    c1 = ops.where(small, _series(t2, _C), one_s / ts / rs)
+    c2 = ops.where(small, _series(t2, _C), one_s / (rs * rs))
+    c3 = ops.where(small, _series(t2, _C3), (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = ops.where(small, _series(t2, _C4), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs))
+    P, Rh = ops.assemble(skew_entries(*u), 3), ops.assemble(skew_entries(*rho), 3)
+    mm = xp.matmul
+    PR, RP = mm(P, Rh), mm(Rh, P)
+    PRP = mm(P, RP)
+    c1, c2, c3, c4 = (c[..., None, None] for c in (c1, c2, c3, c4))
+    return (
+        0.5 * Rh
+        + c1 * (PR + RP)
+        + c2 * PRP
+        + c3 * (mm(P, PR) + mm(RP, P) - 3.0 * PRP)
+        + c4 * (mm(PRP, P) + mm(P, PRP))
+    )
+
+
+def _x_jac(xp: Any, x: object, left: bool, inv: bool) -> Any:
+    shape = tuple(x.shape)  # type: ignore[attr-defined]
+    if len(shape) < 1 or shape[-1] not in (3, 6):
+        raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {shape}")
+    a, ops = generic_in(x, xp, "x", shape[-1:])
+    c = cols(a, shape[-1])
+    if len(c) == 3:
+        out = _x_so3_jac(ops, c, left, inv)
+    else:
+        rho, phi = (c[:3], c[3:]) if left else ([-e for e in c[:3]], [-e for e in c[3:]])
+        J = _x_so3_jac(ops, phi, True, inv)
+        Q = _x_q_matrix(ops, rho, phi)
+        upper = -xp.matmul(xp.matmul(J, Q), J) if inv else Q
+        zero = xp.zeros(J.shape, dtype=ops.dtype, device=ops.device)
+        out = xp.concat([xp.concat([J, upper], axis=-1), xp.concat([zero, J], axis=-1)], axis=-2)
+    if inv:
+        ops.refuse(~xp.all(xp.isfinite(out), axis=(-2, -1)), _SINGULAR)
+    return ops.out(out, 2)
+
+
+def _x_trjacl(xp: Any, x: object, inv: bool = False) -> Any:
+    return _x_jac(xp, x, True, bool(inv))
+
+
+def _x_trjacr(xp: Any, x: object, inv: bool = False) -> Any:
+    return _x_jac(xp, x, False, bool(inv))
+
+
+@blockwise((1,), generic=_x_trjacl)
 def trjacl(x: object, inv: bool = False) -> FloatArray:
     """Left Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(J_l(x) δ) exp(x)``.
 
@@ -480,7 +650,7 @@ def trjacl(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, True, inv)
 
 
-@blockwise((1,))
+@blockwise((1,), generic=_x_trjacr)
 def trjacr(x: object, inv: bool = False) -> FloatArray:
     """Right Jacobian of SO(3) or SE(3), or its inverse: ``exp(x + δ) ≈ exp(x) exp(J_r(x) δ)``.
 
@@ -515,6 +685,47 @@ def trjacr(x: object, inv: bool = False) -> FloatArray:
     return _jac(x, False, inv)
 
 
+def _x_screw2tw(xp: Any, a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Any:
+    av, ops = generic_in(a, xp, "a", (3,))
+    c = cols(av, 3)
+    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    ops.refuse(n2 == 0.0, "a: expected a non-zero direction, got a zero vector")
+    n = ops.sqrt(ops.where(n2 == 0.0, 1.0, n2))
+    w = [e / n for e in c]
+    p = [ops.const(float(e)) for e in q] if isinstance(q, (tuple, list)) else None
+    if p is None:
+        pv, o = generic_in(q, xp, "q", (3,))
+        ops.merge(o)
+        p = cols(pv, 3)
+    if isinstance(pitch, (int, float)):
+        h = ops.const(float(pitch))
+    else:
+        h, o = generic_in(pitch, xp, "pitch", (), finite=False)
+        ops.merge(o)
+    ops.refuse(xp.isnan(h) | (h == -math.inf), "pitch: expected a number or +inf")
+    prismatic = h == math.inf
+    hs = ops.where(prismatic, 0.0, h)
+    helical = [x + hs * y for x, y in zip(_cross(p, w), w, strict=True)]
+    v = [ops.where(prismatic, y, x) for x, y in zip(helical, w, strict=True)]
+    return ops.out(ops.stack([*v, *(ops.where(prismatic, 0.0, y) for y in w)]), 1)
+
+
+def _x_tw2screw(xp: Any, S: object) -> tuple[Any, Any, Any]:
+    x, ops = generic_in(S, xp, "S", (6,))
+    c = cols(x, 6)
+    v, w = c[:3], c[3:]
+    nw2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+    rot = nw2 > 0.0
+    safe = ops.sqrt(ops.where(rot, nw2, 1.0))  # the double where: no 0/0 for ω = 0
+    nv2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    nv = ops.where(nv2 > 0.0, ops.sqrt(ops.where(nv2 > 0.0, nv2, 1.0)), 0.0)
+    u = [e / safe for e in w]
+    theta = ops.where(rot, safe, nv)
+    pitch = ops.where(rot, (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / safe, math.inf)
+    pole = ops.stack([ops.where(rot, e / safe, 0.0) for e in _cross(u, v)])
+    return ops.out(theta, 0), ops.out(pitch, 0), ops.out(pole, 1)
+
+
 def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> FloatArray:
     """The unit twist ``(v, ω)`` of a screw: axis direction a through the point q.
 
@@ -547,6 +758,8 @@ def screw2tw(a: object, q: object = (0.0, 0.0, 0.0), pitch: object = 0.0) -> Flo
     >>> pk.screw2tw([0, 0, 2], pitch=np.inf)  # prismatic along z
     array([0., 0., 1., 0., 0., 0.])
     """
+    if type(a) is not np.ndarray and (xp := other(a, q, pitch)) is not None:
+        return _x_screw2tw(xp, a, q, pitch)
     w = np.stack(unit_rows(as_shaped(a, "a", (3,)), "a", "direction"), axis=-1)
     p = as_shaped(q, "q", (3,))
     h = as_real(pitch, "pitch", finite=False)
@@ -585,6 +798,8 @@ def tw2screw(S: object) -> tuple[Any, Any, FloatArray]:
     >>> float(theta), float(pitch), pole + 0.0
     (1.0, 0.5, array([1., 0., 0.]))
     """
+    if type(S) is not np.ndarray and (xp := other(S)) is not None:
+        return _x_tw2screw(xp, S)
     x = as_shaped(S, "S", (6,))
     v, w = x[..., :3], x[..., 3:]
     nw = row_norms(w)

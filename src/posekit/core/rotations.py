@@ -25,7 +25,7 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
-from ._ops import assemble, blockwise, entries, stack_last
+from ._ops import GenericOps, assemble, blockwise, cols, entries, generic_in, other, stack_last
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 
@@ -68,7 +68,17 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     return np.array(e).reshape(3, 3)
 
 
-@blockwise((None, 0, None, None))
+def _x_elementary(xp: Any, axis: str, theta: object, unit: str, hom: bool) -> Any:
+    f = unit_factor(unit)
+    ta, ops = generic_in(theta, xp, "theta", ())
+    ta = ta * f
+    e = ELEMENTARY[axis](ops.cos(ta), ops.sin(ta))
+    if hom:
+        return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
+    return ops.out(ops.assemble(e, 3), 2)
+
+
+@blockwise((None, 0, None, None), generic=_x_elementary)
 def _elementary_batch(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
     ta = as_real(theta, "theta") * unit_factor(unit)
     e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
@@ -154,7 +164,31 @@ def rotz(theta: object, unit: str = "rad") -> FloatArray:
     return elementary("z", theta, unit, False)
 
 
-@blockwise((1,))
+def skew_entries(x: Any, y: Any, z: Any) -> tuple[Any, ...]:
+    """The nine entries of ``[v]x`` for ``v = (x, y, z)``."""
+    return (0.0, -z, y, z, 0.0, -x, -y, x, 0.0)
+
+
+def _x_skew(xp: Any, v: object) -> Any:
+    a, ops = generic_in(v, xp, "v", (3,))
+    return ops.out(ops.assemble(skew_entries(*cols(a, 3)), 3), 2)
+
+
+def _x_vex(xp: Any, S: object) -> Any:
+    a, ops = generic_in(S, xp, "S", (3, 3))
+    return ops.out(
+        ops.stack(
+            [
+                0.5 * (a[..., 2, 1] - a[..., 1, 2]),
+                0.5 * (a[..., 0, 2] - a[..., 2, 0]),
+                0.5 * (a[..., 1, 0] - a[..., 0, 1]),
+            ]
+        ),
+        1,
+    )
+
+
+@blockwise((1,), generic=_x_skew)
 def skew(v: object) -> FloatArray:
     """Skew-symmetric matrix of a 3-vector.
 
@@ -181,7 +215,7 @@ def skew(v: object) -> FloatArray:
     return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
 
 
-@blockwise((2,))
+@blockwise((2,), generic=_x_vex)
 def vex(S: object) -> FloatArray:
     """The 3-vector of a skew-symmetric matrix, the inverse of :func:`skew`.
 
@@ -215,6 +249,19 @@ def vex(S: object) -> FloatArray:
     )
 
 
+def _x_skewa(xp: Any, x: object) -> Any:
+    a, ops = generic_in(x, xp, "x", (6,))
+    v1, v2, v3, w1, w2, w3 = cols(a, 6)
+    e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
+    return ops.out(ops.assemble(e, 4), 2)
+
+
+def _x_vexa(xp: Any, X: object) -> Any:
+    a, ops = generic_in(X, xp, "X", (4, 4))
+    w = (a[..., 2, 1] - a[..., 1, 2], a[..., 0, 2] - a[..., 2, 0], a[..., 1, 0] - a[..., 0, 1])
+    return ops.out(ops.stack([*(a[..., k, 3] for k in range(3)), *(0.5 * e for e in w)]), 1)
+
+
 def skewa(x: object) -> FloatArray:
     """The se(3) matrix of a 6-vector (twist) ``(v, ω)``.
 
@@ -236,6 +283,8 @@ def skewa(x: object) -> FloatArray:
            [ 1.,  0., -0.,  2.],
            [-0.,  0.,  0.,  3.]])
     """
+    if (type(x) is not np.ndarray) and (xp := other(x)) is not None:
+        return _x_skewa(xp, x)
     a = as_shaped(x, "x", (6,))
     v1, v2, v3, w1, w2, w3 = (a[..., k] for k in range(6))
     e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
@@ -259,6 +308,8 @@ def vexa(X: object) -> FloatArray:
     >>> pk.vexa(pk.skewa([1, 2, 3, 4, 5, 6]))
     array([1., 2., 3., 4., 5., 6.])
     """
+    if (type(X) is not np.ndarray) and (xp := other(X)) is not None:
+        return _x_vexa(xp, X)
     a = as_shaped(X, "X", (4, 4))
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
@@ -418,6 +469,39 @@ def check_rotations(
     raise_not_rotations(*rotation_error(R, name), tol, name, what)
 
 
+def generic_tol(ops: GenericOps, atol: object) -> float:
+    """:func:`default_atol` for the dtype of ``ops``."""
+    v = atol_value(atol)
+    if v is not None:
+        return v
+    return 1e-4 if ops.xp.finfo(ops.dtype).bits == 32 else ATOL64
+
+
+def generic_rotation_in(
+    xp: Any, R: object, name: str, check: object, atol: object
+) -> tuple[list[Any], GenericOps, Any]:
+    """:func:`~posekit.core.euler.rotation_in` for the arrays of namespace ``xp``: the nine
+    rotation entries, the ops, and the full array; ``check`` refuses non-rotations through
+    :meth:`GenericOps.refuse`."""
+    from .._checks import boolean
+
+    checked = boolean(check, "check")
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
+    a, ops = generic_in(R, xp, name, shape[-2:])
+    tol = generic_tol(ops, atol)
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    if checked:
+        err, det = _gram_det(e, ops.maximum, ops.abs)
+        what = "a rotation matrix" if shape[-1] == 3 else "a rigid transform with a rotation part"
+        ops.refuse(
+            ~((err <= tol) & (det > 0.0)),
+            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)",
+        )
+    return e, ops, a
+
+
 def rotations_ok(r: Any, tol: float) -> Any:
     """Whether each matrix is a rotation, from its nine entries (arrays of the batch shape):
     the test of :func:`single_rotation_ok` in the same arithmetic (so exactly
@@ -490,6 +574,16 @@ def single_pose_ok(e: list[float]) -> bool:
     return bottom <= ATOL64 and single_rotation_ok(r, ATOL64)
 
 
+def _x_isrot(xp: Any, R: object, atol: float | None = None) -> Any:
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] != (3, 3):
+        return xp.zeros(shape[:-2] if len(shape) >= 2 else (), dtype=xp.bool)
+    a, ops = generic_in(R, xp, "R", (3, 3), finite=False)
+    tol = generic_tol(ops, atol)
+    err, det = _gram_det([a[..., i, j] for i in range(3) for j in range(3)], ops.maximum, ops.abs)
+    return (err <= tol) & (det > 0.0)
+
+
 def isrot(R: object, atol: float | None = None) -> Any:
     """Whether matrices are rotations: ``|RᵀR - I| <= atol`` elementwise and ``det R > 0``.
 
@@ -521,6 +615,8 @@ def isrot(R: object, atol: float | None = None) -> Any:
     >>> pk.isrot([1, 2, 3]), pk.isrot("R")
     (False, False)
     """
+    if (type(R) is not np.ndarray) and (xp := other(R, atol)) is not None:
+        return _x_isrot(xp, R, atol)
     if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
         r = R.ravel().tolist()
         tol = default_atol(R, atol)
@@ -532,6 +628,27 @@ def isrot(R: object, atol: float | None = None) -> Any:
         return False
     ok = np.asarray(rotations_ok(entries(a), default_atol(a, tol_opt)))
     return ok if ok.ndim else bool(ok)
+
+
+def _x_trnorm(xp: Any, R: object) -> Any:
+    shape = tuple(R.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"R: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
+    a, ops = generic_in(R, xp, "R", shape[-2:])
+    mm = xp.matmul
+    u, sv, vt = xp.linalg.svd(a[..., :3, :3])
+    ops.refuse(
+        sv[..., 1] <= 1e-12 * sv[..., 0],
+        "R: a matrix has rank below 2; it has no unique nearest rotation",
+    )
+    d = xp.sign(xp.linalg.det(mm(u, vt)))
+    u = xp.concat([u[..., :, :2], u[..., :, 2:] * d[..., None, None]], axis=-1)
+    q = mm(u, vt)
+    q = 1.5 * q - 0.5 * mm(q, mm(xp.matrix_transpose(q), q))
+    if shape[-1] == 3:
+        return ops.out(q, 2)
+    e = [q[..., i, j] for i in range(3) for j in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(a[..., k, 3] for k in range(3))), 4), 2)
 
 
 def trnorm(R: object) -> FloatArray:
@@ -560,6 +677,8 @@ def trnorm(R: object) -> FloatArray:
     >>> bool(np.allclose(pk.trnorm(1.01 * pk.rotx(0.3)), pk.rotx(0.3), atol=1e-15))
     True
     """
+    if type(R) is not np.ndarray and (xp := other(R)) is not None:
+        return _x_trnorm(xp, R)
     a = as_real(R, "R")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         out = a.copy()

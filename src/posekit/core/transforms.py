@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import as_points, assemble, blockwise, single_vector
-from .rotations import atol_value, default_atol, elementary, hom_entries, isrot
+from ._ops import as_points, assemble, blockwise, cols, generic_in, other, single_vector
+from .rotations import atol_value, default_atol, elementary, generic_tol, hom_entries, isrot
 
 __all__ = [
     "homtrans",
@@ -104,6 +104,26 @@ def trotz(theta: object, unit: str = "rad") -> FloatArray:
 _EYE3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
+def _x_transl(xp: Any, *args: object) -> Any:
+    if len(args) == 1:
+        shape = tuple(args[0].shape)  # type: ignore[attr-defined]
+        if shape[-2:] == (4, 4):
+            a, ops = generic_in(args[0], xp, "t", (4, 4))
+            return ops.out(ops.stack([a[..., k, 3] for k in range(3)]), 1)
+        a, ops = generic_in(args[0], xp, "t", (3,))
+        t = tuple(cols(a, 3))
+    elif len(args) == 3:
+        arrays = [a for a in args if not isinstance(a, (int, float))]
+        ops = generic_in(arrays[0], xp, "x", ())[1]
+        t = tuple(
+            a if isinstance(a, (int, float)) else ops.const(generic_in(a, xp, n, ())[0])
+            for a, n in zip(args, "xyz", strict=True)
+        )
+    else:
+        raise TypeError(f"transl: expected 1 or 3 positional arguments, got {len(args)}")
+    return ops.out(ops.assemble(hom_entries(_EYE3, t), 4), 2)
+
+
 def transl(*args: object) -> FloatArray:
     """Pure translation ``[[I, t], [0, 1]]``, or the translation of a transform.
 
@@ -132,6 +152,8 @@ def transl(*args: object) -> FloatArray:
             t = (math.inf,)
         if math.isfinite(sum(t)):
             return assemble(hom_entries(_EYE3, t), None, 4, np.float64)
+    if (xp := other(*args)) is not None:
+        return _x_transl(xp, *args)
     if len(args) == 1:
         a = as_real(args[0], "t")
         if a.ndim >= 2 and a.shape[-2:] == (4, 4):
@@ -141,6 +163,52 @@ def transl(*args: object) -> FloatArray:
         return assemble(hom_entries(_EYE3, t), a.shape[:-1], 4, a.dtype)
     x, y, z = three(args, ("x", "y", "z"), "coordinates")
     return assemble(hom_entries(_EYE3, (x, y, z)), x.shape, 4, x.dtype)
+
+
+def _x_r2t(xp: Any, R: object) -> Any:
+    a, ops = generic_in(R, xp, "R", (3, 3))
+    return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], True)
+
+
+def _x_t2r(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    return ops.matrix([a[..., i, j] for i in range(3) for j in range(3)], False)
+
+
+def _x_rt2tr(xp: Any, R: object, t: object) -> Any:
+    a, ops = generic_in(R, xp, "R", (3, 3))
+    v, o2 = generic_in(t, xp, "t", (3,))
+    ops.merge(o2)
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    return ops.out(ops.assemble(hom_entries(e, tuple(cols(v, 3))), 4), 2)
+
+
+def _x_tr2rt(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    e = [a[..., i, j] for i in range(3) for j in range(3)]
+    return ops.matrix(e, False), ops.out(ops.stack([a[..., k, 3] for k in range(3)]), 1)
+
+
+def _x_trinv(xp: Any, T: object) -> Any:
+    a, ops = generic_in(T, xp, "T", (4, 4))
+    return ops.out(
+        ops.assemble(_inverse_entries([a[..., i, j] for i in range(4) for j in range(4)]), 4), 2
+    )
+
+
+def _x_homtrans(xp: Any, T: object, points: object) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if shape[-2:] not in ((3, 3), (4, 4)):
+        raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {shape}")
+    a, ops = generic_in(T, xp, "T", shape[-2:])
+    p, o2 = generic_in(points, xp, "points", (3,))
+    ops.merge(o2)
+    x, y, z = cols(p, 3)
+    rows = []
+    for i in range(3):
+        v = a[..., i, 0] * x + a[..., i, 1] * y + a[..., i, 2] * z
+        rows.append(v + a[..., i, 3] if shape[-1] == 4 else v)
+    return ops.out(ops.stack(rows), 1)
 
 
 def r2t(R: object) -> FloatArray:
@@ -160,6 +228,8 @@ def r2t(R: object) -> FloatArray:
     >>> pk.r2t(pk.rotz(0.1))[3]
     array([0., 0., 0., 1.])
     """
+    if (type(R) is not np.ndarray) and (xp := other(R)) is not None:
+        return _x_r2t(xp, R)
     r = as_shaped(R, "R", (3, 3))
     out = np.zeros((*r.shape[:-2], 4, 4), dtype=r.dtype)
     out[..., :3, :3] = r
@@ -184,6 +254,8 @@ def t2r(T: object) -> FloatArray:
     >>> bool(np.array_equal(pk.t2r(pk.trotx(0.2)), pk.rotx(0.2)))
     True
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_t2r(xp, T)
     return as_shaped(T, "T", (4, 4))[..., :3, :3].copy()
 
 
@@ -207,6 +279,8 @@ def rt2tr(R: object, t: object) -> FloatArray:
     >>> pk.rt2tr(pk.rotx(0.3), [1, 2, 3])[:, 3]
     array([1., 2., 3., 1.])
     """
+    if (type(R) is not np.ndarray or type(t) is not np.ndarray) and (xp := other(R, t)) is not None:
+        return _x_rt2tr(xp, R, t)
     r = as_shaped(R, "R", (3, 3))
     v = as_shaped(t, "t", (3,))
     batch = broadcast_shapes(r.shape[:-2], v.shape[:-1], ("R", "t"))
@@ -236,6 +310,8 @@ def tr2rt(T: object) -> tuple[FloatArray, FloatArray]:
     >>> t
     array([1., 2., 3.])
     """
+    if (type(T) is not np.ndarray) and (xp := other(T)) is not None:
+        return _x_tr2rt(xp, T)
     a = as_shaped(T, "T", (4, 4))
     return a[..., :3, :3].copy(), a[..., :3, 3].copy()
 
@@ -250,7 +326,7 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
-@blockwise((2,))
+@blockwise((2,), generic=_x_trinv)
 def trinv(T: object) -> FloatArray:
     """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
 
@@ -313,6 +389,10 @@ def homtrans(T: object, points: object) -> FloatArray:
     >>> pk.homtrans(pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"), [1, 0, 0]).round(12)
     array([1., 1., 0.])
     """
+    if (type(T) is not np.ndarray or type(points) is not np.ndarray) and (
+        xp := other(T, points)
+    ) is not None:
+        return _x_homtrans(xp, T, points)
     if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
         p1 = single_vector(points, 3)
         if p1 is not None:
@@ -342,6 +422,18 @@ def homtrans(T: object, points: object) -> FloatArray:
     if t is not None:
         out += t
     return out
+
+
+def _x_ishom(xp: Any, T: object, atol: float | None = None) -> Any:
+    shape = tuple(T.shape)  # type: ignore[attr-defined]
+    if len(shape) < 2 or shape[-2:] != (4, 4):
+        return xp.zeros(shape[:-2] if len(shape) >= 2 else (), dtype=xp.bool)
+    a, ops = generic_in(T, xp, "T", (4, 4), finite=False)
+    tol = generic_tol(ops, atol)
+    one = (0.0, 0.0, 0.0, 1.0)
+    last = [ops.abs(a[..., 3, k] - one[k]) <= tol for k in range(4)]
+    fin = xp.all(xp.isfinite(a[..., :3, 3]), axis=-1)
+    return isrot(a[..., :3, :3], tol) & last[0] & last[1] & last[2] & last[3] & fin
 
 
 def ishom(T: object, atol: float | None = None) -> Any:
@@ -375,6 +467,8 @@ def ishom(T: object, atol: float | None = None) -> Any:
     >>> bool(pk.ishom(T)), bool(pk.ishom(2 * T)), pk.ishom(pk.rotx(0.3))
     (True, False, False)
     """
+    if type(T) is not np.ndarray and (xp := other(T, atol)) is not None:
+        return _x_ishom(xp, T, atol)
     tol_opt = atol_value(atol)
     try:
         a = as_shaped(T, "T", (4, 4), finite=False)
