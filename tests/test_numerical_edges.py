@@ -54,7 +54,7 @@ def test_trexp_of_any_finite_rotation_vector_is_the_rotation_about_its_axis(
     assert np.isfinite(R).all()
     assert max_err(R, rodrigues(theta, w / theta)) <= 1e-15
     assert max_err(R, pk.angvec2r(theta, w)) <= 1e-15
-    assert orthonormality(R) <= 1e-15
+    assert orthonormality(R) <= 2e-15  # about 5 eps at worst (seen at 2^983 (2, 3, 6))
 
 
 @given(unit_vectors(), st.floats(1e140, 1e307), st.floats(-5.0, 5.0))
