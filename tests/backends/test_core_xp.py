@@ -172,6 +172,23 @@ CASES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
         for n in (3, 6)
         for inv in (False, True)
     },
+    "screw2tw": (
+        pk.screw2tw,
+        (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3)), RNG.normal(size=N)),
+        {},
+    ),
+    "screw2tw-inf": (
+        pk.screw2tw,
+        (RNG.normal(size=(N, 3)), RNG.normal(size=(N, 3)), np.array([np.inf, 0, 1, np.inf, 2])),
+        {},
+    ),
+    "trnorm": (pk.trnorm, (_rotations() + 1e-3 * RNG.normal(size=(N, 3, 3)),), {}),
+    "trnorm-T": (pk.trnorm, (_transforms() + 1e-3 * RNG.normal(size=(N, 4, 4)),), {}),
+    "qmean": (pk.qmean, (_quats(),), {}),
+    "qmean-weights": (pk.qmean, (_quats(), RNG.uniform(size=N)), {}),
+    "qmean-axis": (pk.qmean, (RNG.normal(size=(2, N, 4)),), {"axis": 1}),
+    "trmean": (pk.trmean, (_transforms(),), {}),
+    "trmean-R-weights": (pk.trmean, (_rotations(), RNG.uniform(size=N)), {}),
 }
 
 #: functions returning a tuple of arrays
@@ -179,6 +196,11 @@ TUPLES: dict[str, tuple[Any, tuple[np.ndarray, ...], dict[str, Any]]] = {
     "tr2rt": (pk.tr2rt, (_transforms(),), {}),
     "tr2angvec": (pk.tr2angvec, (_rotations(),), {}),
     "tr2angvec-deg": (pk.tr2angvec, (_rotations(),), {"unit": "deg"}),
+    "tw2screw": (
+        pk.tw2screw,
+        (np.vstack([[1.0, 2.0, 3.0, 0, 0, 0], RNG.normal(size=(N, 6))]),),
+        {},
+    ),
 }
 
 
@@ -246,6 +268,14 @@ def test_isrot(xp: Any) -> None:
     assert not isinstance(got, np.ndarray) or xp.name == "numpy"
     np.testing.assert_array_equal(np.asarray(got), pk.isrot(R))
     assert not bool(xp.call(pk.isrot, xp.asarray(np.eye(4))))
+
+
+def test_ishom(xp: Any) -> None:
+    T = _transforms(4)
+    T[1, 3, 0] = 0.1  # a bad bottom row
+    T[2, :3, :3] = np.diag([1.0, 1.0, -1.0])  # a reflection
+    np.testing.assert_array_equal(np.asarray(xp.call(pk.ishom, xp.asarray(T))), pk.ishom(T))
+    assert not bool(xp.call(pk.ishom, xp.asarray(np.eye(3))))
 
 
 def _not_rotation() -> np.ndarray:

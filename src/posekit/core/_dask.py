@@ -19,10 +19,11 @@ Python numbers) returns a lazy ``dask.array.Array`` at once, nothing computed:
   offending pose is in (the message says so).
 - The averages :func:`~posekit.qmean` and :func:`~posekit.trmean` reduce over the whole
   batch: they refuse a dask array with a ``TypeError`` naming the argument and saying to
-  compute it first (``pk.qmean(q.compute())``), as every function without a lazy path
-  does (:func:`posekit._checks.as_real`), rather than computing it silently. (A chunked
-  Markley sum is possible; not done: the mean's sign and tie checks would need their own
-  lazy versions.)
+  compute it first (``pk.qmean(q.compute())``), rather than computing it silently; so
+  does every function without a lazy path (the classes, through
+  :func:`posekit._checks.as_real`). (A chunked Markley sum then one 4x4 eigenproblem is
+  possible; not done: its sums would not equal NumPy's bit for bit, and the weight
+  scaling and tie check would need lazy versions.)
 
 Dask is imported only here, and this module only when a dask array reaches a core
 function: ``import posekit`` never imports dask.
@@ -129,6 +130,10 @@ _VARIABLE: dict[str, Callable[[tuple[Any, ...]], tuple[int | None, ...]]] = {
 }
 
 
+#: The averages reduce over the batch: refused, with the name of their pose argument.
+REDUCTIONS = {"qmean": "q", "trmean": "T"}
+
+
 def trails(name: str, args: tuple[Any, ...]) -> tuple[int | None, ...]:
     """The number of pose (trailing) dimensions of each positional argument of the core
     function ``name`` called with ``args``; None for an argument that is not a pose array."""
@@ -152,6 +157,12 @@ def apply(f: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any]) 
     ``f`` is the public NumPy function; see the module docstring for the rules.
     """
     name = f.__name__
+    if name in REDUCTIONS:
+        arg = REDUCTIONS[name]
+        raise TypeError(
+            f"{arg}: {name} reduces over the whole batch and does not take a dask array; "
+            f"compute it first: pk.{name}({arg}.compute())"
+        )
     for key, v in kwargs.items():
         if is_dask(v):
             raise TypeError(f"{key}: pass dask arrays positionally to {name}, not by keyword")
