@@ -98,7 +98,8 @@ def _plain_data(x: NDArray[Any], name: str) -> NDArray[Any]:
 _SEQUENCES = (list, tuple, float, int)
 
 
-def _is_dask(x: object) -> bool:
+def is_dask(x: object) -> bool:
+    """Whether ``x`` is a ``dask.array.Array`` (tested without importing dask)."""
     t = type(x)
     return t.__name__ == "Array" and t.__module__.split(".")[0] == "dask"
 
@@ -121,7 +122,7 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     elif isinstance(x, np.ndarray):
         a = _plain_data(x, name)
     else:
-        if type(x) not in _SEQUENCES and _is_dask(x):
+        if type(x) not in _SEQUENCES and is_dask(x):
             raise TypeError(
                 f"{name}: this function does not take a dask array (NumPy would compute it "
                 f"whole, eagerly); compute it first: {name}.compute()"

@@ -36,11 +36,7 @@ from typing import Any
 
 import numpy as np
 
-
-def is_dask(x: object) -> bool:
-    """Whether ``x`` is a ``dask.array.Array`` (tested without importing dask)."""
-    t = type(x)
-    return t.__name__ == "Array" and t.__module__.split(".")[0] == "dask"
+from .._checks import is_dask
 
 
 def _angles(args: tuple[Any, ...], k: int = 0) -> tuple[int | None, ...]:
