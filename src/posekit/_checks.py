@@ -20,6 +20,9 @@ by the generic path (:func:`posekit.core._ops.generic_in` and
   **the outputs of the offending poses are NaN** (every entry of them), the other poses'
   outputs are unaffected, and nothing raises (scipy's array-API mode does the same).
   ``check=False`` skips the rotation test (not the static checks), on every path.
+
+Dask arrays (:mod:`posekit.core._dask`): static checks at once; value checks raise at
+compute time, naming the argument, with the batch index counted within the dask chunk.
 """
 
 from __future__ import annotations
@@ -92,14 +95,24 @@ def _plain_data(x: NDArray[Any], name: str) -> NDArray[Any]:
     return x.view(np.ndarray)
 
 
+_SEQUENCES = (list, tuple, float, int)
+
+
+def is_dask(x: object) -> bool:
+    """Whether ``x`` is a ``dask.array.Array`` (tested without importing dask)."""
+    t = type(x)
+    return t.__name__ == "Array" and t.__module__.split(".")[0] == "dask"
+
+
 def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
 
     Raises
     ------
     TypeError
-        If ``x`` is not made of real numbers (strings, objects, complex, booleans), or is
-        an ndarray subclass whose values are not its plain data.
+        If ``x`` is not made of real numbers (strings, objects, complex, booleans), is
+        an ndarray subclass whose values are not its plain data, or is a dask array
+        (the functions that take them lazily never get here).
     ValueError
         If an element is NaN or infinite, or ``x`` is a masked array with masked entries
         (NumPy would read through the mask).
@@ -109,6 +122,11 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     elif isinstance(x, np.ndarray):
         a = _plain_data(x, name)
     else:
+        if type(x) not in _SEQUENCES and is_dask(x):
+            raise TypeError(
+                f"{name}: this function does not take a dask array (NumPy would compute it "
+                f"whole, eagerly); compute it first: {name}.compute()"
+            )
         try:
             a = np.asarray(x)
         except (ValueError, TypeError) as exc:

@@ -30,7 +30,7 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import ArrayOps, GenericOps, Ops, ScalarOps, generic_in, other
+from ._ops import LAZY, ArrayOps, GenericOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
 from .quaternions import _r_entries, _x_quat, q2r, qunit, r2q, shepperd_select
 from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
@@ -170,6 +170,8 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     True
     """
     if type(q) is not np.ndarray and (xp := other(q, weights)) is not None:
+        if xp is LAZY:
+            return lazy(qmean, q, weights, axis)
         return _x_qmean(xp, q, weights, axis)
     a = as_shaped(q, "q", (4,))
     axes = _axes(axis, a.ndim - 1)
@@ -221,6 +223,8 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     True
     """
     if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+        if xp is LAZY:
+            return lazy(trmean, T, weights, axis)
         return _x_trmean(xp, T, weights, axis)
     if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
         return _x_trmean(xp, T, weights, axis)
@@ -294,6 +298,8 @@ def angdist(A: object, B: object, unit: str = "rad") -> Any:
     if (type(A) is not np.ndarray or type(B) is not np.ndarray) and (
         xp := other(A, B, unit)
     ) is not None:
+        if xp is LAZY:
+            return lazy(angdist, A, B, unit)
         return _x_angdist(xp, A, B, unit)
     ra, rb = as_rotation_part(A, "A"), as_rotation_part(B, "B")
     check_rotations(ra, "A")
@@ -338,6 +344,8 @@ def angdiff(a: object, b: object = 0.0, unit: str = "rad") -> Any:
     if fa is not None and fb is not None and math.isfinite(fa) and math.isfinite(fb):
         return np.float64(_wrapped_difference(fa, fb, half, ScalarOps))
     if (xp := other(a, b)) is not None:
+        if xp is LAZY:
+            return lazy(angdiff, a, b, unit)
         return _x_angdiff(xp, a, b, unit)
     ta, tb = as_real(a, "a"), as_real(b, "b")
     # Python numbers do not promote a float32 array (NumPy's rule for scalars)
