@@ -10,6 +10,21 @@ immutability
     The wrapped array is read-only and never a view of a caller's writable array; the
     classes have ``__slots__`` and no setters. Operations build new objects through ``_wrap``, which
     takes ownership of a freshly computed array without validating it again.
+array libraries
+    The wrapped array may be any library's (torch, JAX, CuPy, any array-API array); every
+    operation then returns that library's arrays, through the core's generic path.
+    Immutability there: JAX arrays are immutable and held as given; a torch tensor is
+    cloned at construction (``clone`` is differentiable, so ``requires_grad`` tensors keep
+    their graph and gradients flow back to the caller's tensor) and other arrays are
+    copied, so an object never shares memory with its caller. Torch and array-API arrays
+    cannot be made read-only: ``obj.A`` is the held array, and writing into it in place is
+    not supported. Under ``jax.jit`` and ``torch.compile`` the constructors' value checks
+    follow the core's rule (:mod:`posekit._checks`): NaN in the offending poses.
+JAX pytrees
+    Every class is a JAX pytree (one leaf, the array), registered the first time a
+    non-NumPy array is wrapped or at import when JAX is already imported (posekit never
+    imports JAX itself), so objects pass through ``jax.jit``, ``jax.vmap`` and
+    ``jax.grad``; :func:`register_pytrees` registers them explicitly.
 no maths here
     A method validates its arguments, calls a function of :mod:`posekit.core` and wraps
     the result. Composition is the core's convention itself, the matrix product ``A @ B``.
@@ -24,6 +39,7 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from ._checks import FloatArray, _shape_str, boolean, describe, finite_scalar
+from .core._ops import foreign, other, tracing
 from .core.random import batch_shape
 from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
 from .core.rotations import close_atol
@@ -32,6 +48,7 @@ from .printing import SupportsWrite
 _B = TypeVar("_B", bound="Batched")
 
 _new = object.__new__
+_ND = np.ndarray
 _HTML_ESCAPES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;"})
 
 
@@ -95,6 +112,8 @@ def stacked(x: object, cls: type[Batched]) -> object:
                     f"got {describe(e)} at index {k}"
                 )
             parts.append(e._data if isinstance(e, cls) else e)
+        if (xp := other(*parts)) is not None:
+            return xp.stack([xp.asarray(p) for p in parts])
         try:
             return np.array(parts)
         except ValueError:
@@ -131,6 +150,127 @@ def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
     return i, f" (at batch index {i})"
 
 
+# -- arrays of other libraries ------------------------------------------------------------
+
+#: Every class derived from :class:`Batched`, for :func:`register_pytrees`.
+_CLASSES: list[type[Batched]] = []
+_PYTREES: dict[str, bool] = {"done": False}
+
+
+def _library_of(a: object) -> str:
+    top = type(a).__module__.split(".")[0]
+    return "jax" if top == "jaxlib" else top
+
+
+def own(a: Any) -> Any:
+    """A non-NumPy array ``a`` as an array the object may keep: JAX arrays as they are
+    (immutable), torch tensors cloned (differentiable: the graph is kept), others copied."""
+    lib = _library_of(a)
+    if lib == "jax":
+        return a
+    if lib == "torch":
+        return a.clone()
+    return foreign((a,)).asarray(a, copy=True)
+
+
+def like(x: object, ref: Any) -> Any:
+    """``x`` (a NumPy array or number) as an array of ``ref``'s library, dtype and device;
+    ``x`` itself when it already is a non-NumPy array or a Python number."""
+    if type(x) is not _ND:
+        return x
+    from array_api_compat import device
+
+    return foreign((ref,)).asarray(x, dtype=ref.dtype, device=device(ref))
+
+
+def host(a: Any) -> FloatArray | None:
+    """The values of ``a`` as a NumPy array, for text; None when they are unknown (traced)."""
+    if type(a) is _ND:
+        return a
+    if tracing(a):
+        return None
+    lib = _library_of(a)
+    if lib == "torch":
+        return np.asarray(a.detach().cpu().numpy())
+    if lib == "cupy":
+        return np.asarray(a.get())
+    try:
+        out: Any = np.from_dlpack(a)
+    except (TypeError, ValueError, RuntimeError, BufferError, AttributeError):
+        out = np.asarray(a)
+    return out
+
+
+def seen(a: object) -> None:
+    """Note a non-NumPy array being wrapped: registers the pytrees once JAX is imported."""
+    if not _PYTREES["done"] and "jax" in sys.modules:
+        register_pytrees()
+
+
+def _register(tree_util: Any, cls: type[Batched]) -> None:
+    def flatten(obj: Batched) -> tuple[tuple[Any], None]:
+        return (obj._data,), None
+
+    def unflatten(aux: None, children: Any) -> Batched:
+        (data,) = children
+        if type(data) is _ND:
+            data = data.view()
+            data.setflags(write=False)
+        obj = _new(cls)
+        obj._data = data
+        return obj
+
+    tree_util.register_pytree_node(cls, flatten, unflatten)
+
+
+def _tree_util() -> Any:
+    import importlib
+
+    return importlib.import_module("jax.tree_util")
+
+
+def register_pytrees() -> None:
+    """Register every pose class as a JAX pytree (once; imports ``jax.tree_util``).
+
+    Called automatically the first time a non-NumPy array is wrapped while JAX is
+    imported, and at the definition of the classes when JAX was imported before posekit;
+    call it yourself to pass objects built from NumPy arrays to a ``jax`` transform before
+    any JAX array has been wrapped.
+
+    Examples
+    --------
+    >>> import posekit._pose as pose
+    >>> pose.register_pytrees() if "jax" in __import__("sys").modules else None
+    """
+    if _PYTREES["done"]:
+        return
+    tree_util = _tree_util()
+    _PYTREES["done"] = True
+    for cls in _CLASSES:
+        _register(tree_util, cls)
+
+
+def batch_broadcast(a: Any, b: Any, k: int, what: str, sa: Any, sb: Any) -> None:
+    """Raise ``ValueError`` (``what``: batch shapes ... do not broadcast) unless the batch
+    shapes of ``a`` and ``b`` (``k`` trailing dimensions) broadcast."""
+    try:
+        np.broadcast_shapes(tuple(a.shape[: a.ndim - k]), tuple(b.shape[: b.ndim - k]))
+    except ValueError:
+        raise ValueError(
+            f"{what}: batch shapes {_shape_str(sa)} and {_shape_str(sb)} do not broadcast"
+        ) from None
+
+
+def _joined(xp: Any, objs: list[Any], k: int) -> Any:
+    """The arrays of ``objs`` joined along the first batch axis (a single one as one)."""
+    parts = [p._data if p._data.ndim > k else xp.expand_dims(p._data, axis=0) for p in objs]
+    try:
+        return xp.concat(parts, axis=0)
+    except (ValueError, TypeError, RuntimeError):
+        shapes = ", ".join(_shape_str(p.shape) for p in objs)
+        raise ValueError(f"items: batch shapes {shapes} do not join along the first axis") from None
+
+
 class Batched:
     """A batch of group elements held as one read-only NumPy array.
 
@@ -146,10 +286,22 @@ class Batched:
     _double_cover: ClassVar[bool] = False
     _data: FloatArray
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        _CLASSES.append(cls)
+        if _PYTREES["done"]:
+            _register(_tree_util(), cls)
+        elif "jax" in sys.modules:
+            register_pytrees()
+
     @classmethod
     def _wrap(cls: type[_B], a: FloatArray) -> _B:
         """Take ownership of the new array ``a`` (no validation, no copy)."""
-        a.setflags(write=False)
+        try:
+            a.setflags(write=False)
+        except AttributeError:  # another library's array (no read-only flag there)
+            if not _PYTREES["done"]:
+                seen(a)
         obj = _new(cls)
         obj._data = a
         return obj
@@ -181,6 +333,8 @@ class Batched:
         if a.ndim == len(self._trail):
             raise TypeError(f"iteration over a single {type(self).__name__}: its batch shape is ()")
         wrap = type(self)._wrap
+        if type(a) is not _ND:
+            return (wrap(a[i, ...]) for i in range(a.shape[0]))
         return (wrap(x) for x in a)
 
     def __getitem__(self: _B, index: Any) -> _B:
@@ -230,6 +384,9 @@ class Batched:
         for k, p in enumerate(objs):
             if not isinstance(p, cls):
                 raise TypeError(f"items[{k}]: expected {cls.__name__}, got {describe(p)}")
+        parts = [p._data for p in objs]
+        if (xp := other(*parts)) is not None:
+            return cls._wrap(_joined(xp, objs, len(cls._trail)))
         parts = [p._data if p.shape else p._data[None] for p in objs]
         try:
             out = np.concatenate(parts, axis=0)
@@ -279,11 +436,35 @@ class Batched:
     def _axes(self) -> tuple[int, ...]:
         return tuple(range(-len(self._trail), 0))
 
+    def _foreign_eq(self, a: Any, b: Any) -> Any:
+        xp = foreign((a, b))
+        axes = self._axes()
+        eq = xp.all(a == b, axis=axes)
+        if self._double_cover:
+            eq = eq | xp.all(a == -b, axis=axes)
+        return eq
+
+    def _foreign_close(self, a: Any, b: Any, atol: float | None) -> Any:
+        xp = foreign((a, b))
+        ref = np.empty(0, dtype=np.float32 if xp.finfo(a.dtype).bits == 32 else np.float64)
+        tol = close_atol(ref, atol)
+        axes = self._axes()
+        err = xp.max(xp.abs(a - b), axis=axes)
+        if self._double_cover:
+            err = xp.minimum(err, xp.max(xp.abs(a + b), axis=axes))
+        return err <= tol
+
     def __eq__(self, other: object) -> Any:
-        """Exact equality per pose (``q`` and ``-q`` are equal unit quaternions)."""
+        """Exact equality per pose (``q`` and ``-q`` are equal unit quaternions).
+
+        On NumPy a bool for one pose, else an array of bool; on other array libraries an
+        array of bool of that library, shape ``(...)`` (0-d for one pose).
+        """
         if type(other) is not type(self):
             return NotImplemented
         a, b = self._pair(other, "==")
+        if type(a) is not _ND or type(b) is not _ND:
+            return self._foreign_eq(a, b)
         eq = (a == b).all(axis=self._axes())
         if self._double_cover:
             eq |= (a == -b).all(axis=self._axes())
@@ -293,7 +474,7 @@ class Batched:
         eq = self.__eq__(other)
         if eq is NotImplemented:
             return eq
-        return ~eq if isinstance(eq, np.ndarray) else not eq
+        return not eq if isinstance(eq, bool) else ~eq
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -321,6 +502,8 @@ class Batched:
         (True, False)
         """
         a, b = self._pair(other, "isclose")
+        if type(a) is not _ND or type(b) is not _ND:
+            return self._foreign_close(a, b, atol)
         tol = close_atol(a, atol)
         err = np.abs(a - b).max(axis=self._axes())
         if self._double_cover:
@@ -333,6 +516,8 @@ class Batched:
     def __repr__(self) -> str:
         name = type(self).__name__
         a = self._data
+        if type(a) is not _ND:
+            return f"{name}({a!r}{self._repr_check()})"
         if a.size == 0:
             return f"{name}.identity({self.shape!r})"
         prefix = f"{name}(array("
@@ -352,13 +537,24 @@ class Batched:
         return ""
 
     def _str_single(self) -> str:
-        return np.array2string(self._data + 0.0, precision=4, suppress_small=True)
+        return np.array2string(self._host() + 0.0, precision=4, suppress_small=True)
+
+    def _host(self) -> FloatArray:
+        """The wrapped values as a NumPy array (for text; see :func:`host`)."""
+        h = host(self._data)
+        if h is None:
+            raise TypeError(f"str() of a traced {type(self).__name__}: its values are unknown")
+        return h
 
     def _str_lines(self, flat: FloatArray) -> list[str]:
         """One line per element of ``flat`` (shape ``(n, *trailing)``): its entries."""
         return [", ".join(f"{v + 0.0:.4g}" for v in x.ravel().tolist()) for x in flat]
 
     def __str__(self) -> str:
+        if type(self._data) is not _ND:
+            if host(self._data) is None:
+                return repr(self)
+            return str(type(self)._wrap(np.array(self._host())))
         shape = self.shape
         if not shape:
             return self._str_single()
@@ -413,7 +609,8 @@ class Batched:
         return f"<pre>{title}\n{str(self).translate(_HTML_ESCAPES)}</pre>"
 
     def __reduce__(self) -> tuple[Any, ...]:
-        return (_rebuild, (type(self), np.array(self._data)))
+        a = self._data
+        return (_rebuild, (type(self), np.array(a) if type(a) is _ND else own(a)))
 
     def __copy__(self: _B) -> _B:
         return self

@@ -16,6 +16,7 @@ comparison
 
 from __future__ import annotations
 
+from operator import add, sub
 from typing import Any, ClassVar
 
 import numpy as np
@@ -26,13 +27,16 @@ from ._pose import (
     check_flag,
     first_bad,
     is_scipy_rotation,
+    own,
     owned_copy,
     real_scalar,
+    seen,
     stacked,
 )
 from ._rotations import NUMBERS, POINTS, Rotations
+from .core._ops import GenericOps, foreign, generic_in, other, tracing
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
-from .core.rotations import default_atol
+from .core.rotations import default_atol, generic_tol
 
 __all__ = ["Quaternion"]
 
@@ -44,8 +48,61 @@ def real_number(k: object) -> bool:
     )
 
 
+def _foreign_joined(xp: Any, s: object, v: object, check: bool) -> Any:
+    """:func:`_joined` for the arrays of another library (namespace ``xp``)."""
+    b, ops = generic_in(v, xp, "v", (3,), finite=check)
+    if isinstance(s, (int, float)) and not isinstance(s, bool):
+        a: Any = float(s)
+    else:
+        a, ops_s = generic_in(s, xp, "s", (), finite=check)
+        ops.merge(ops_s)
+        try:
+            np.broadcast_shapes(tuple(a.shape), tuple(b.shape[:-1]))
+        except ValueError:
+            raise ValueError(
+                f"s and v: batch shapes {_shape_str(tuple(a.shape))} and "
+                f"{_shape_str(tuple(b.shape[:-1]))} do not broadcast"
+            ) from None
+    return ops.out(ops.stack([a, b[..., 0], b[..., 1], b[..., 2]]), 1)
+
+
+def foreign_quaternions(x: Any, xp: Any, check: bool, atol: float | None) -> tuple[Any, bool]:
+    """:func:`quaternion_data` for an array of another library: quaternions ``(..., 4)``
+    (finite if ``check``) or rotation matrices ``(..., 3, 3)`` (:func:`r2q`)."""
+    shape = tuple(x.shape)
+    if len(shape) >= 2 and shape[-2:] == (3, 3):
+        return r2q(x, check=check, atol=atol), True
+    if not shape or shape[-1] != 4:
+        raise ValueError(
+            "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
+            f"got shape {_shape_str(shape)}"
+        )
+    a, ops = generic_in(x, xp, "q", (4,), finite=check)
+    return own(ops.out(a, 1)), False
+
+
+def foreign_unit(q: Any, atol: float | None, name: str = "q") -> Any:
+    """:func:`check_unit` for an array of another library: refuses (eager) or makes NaN
+    (traced) the quaternions whose norm is off 1 by more than the tolerance."""
+    from array_api_compat import device
+
+    ops = GenericOps(foreign((q,)), q.dtype, device(q), tracing(q))
+    tol = generic_tol(ops, atol)
+    n2 = q[..., 0] * q[..., 0] + q[..., 1] * q[..., 1] + q[..., 2] * q[..., 2]
+    n2 = n2 + q[..., 3] * q[..., 3]
+    ops.refuse(n2 == 0.0, f"{name}: expected a unit quaternion, got a zero one")
+    ops.refuse(
+        ops.abs(ops.sqrt(n2) - 1.0) > tol,
+        f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}); normalise "
+        "explicitly with Quaternion(q).unit()",
+    )
+    return ops.out(q, 1)
+
+
 def _joined(s: object, v: object, check: bool) -> FloatArray:
     """Quaternions ``(s, v)`` from scalar parts ``(...)`` and vector parts ``(..., 3)``."""
+    if (xp := other(s, v)) is not None:
+        return _foreign_joined(xp, s, v, check)
     a = as_real(s, "s", finite=check)
     b = as_shaped(v, "v", (3,), finite=check)
     try:
@@ -83,7 +140,10 @@ def quaternion_data(
     if is_scipy_rotation(x):
         xyzw = x.as_quat(canonical=True)  # type: ignore[attr-defined]
         return xyzw2q(np.asarray(xyzw, dtype=np.float64)), True
-    a = as_real(stacked(x, Quaternion), "q", finite=False)
+    x1 = stacked(x, Quaternion)
+    if (xp := other(x1)) is not None:
+        return foreign_quaternions(x1, xp, check, atol)
+    a = as_real(x1, "q", finite=False)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         return r2q(a, check=check, atol=atol), True
     if check:
@@ -188,9 +248,12 @@ class Quaternion(Batched):
         return [self._line(q) for q in flat.tolist()]
 
     def _combine(self, other: Quaternion, op: str, f: Any) -> FloatArray:
+        a, b = self._data, other._data
+        if f is not qqmul and (type(a) is not np.ndarray or type(b) is not np.ndarray):
+            foreign((a, b))  # one library, else TypeError (qqmul says so itself)
         try:
-            out: FloatArray = f(self._data, other._data)
-        except ValueError:
+            out: FloatArray = f(a, b)
+        except (ValueError, RuntimeError):  # RuntimeError: torch's broadcasting error
             raise ValueError(
                 f"{describe(self)} {op} {describe(other)}: batch shapes "
                 f"{_shape_str(self.shape)} and {_shape_str(other.shape)} do not broadcast"
@@ -211,7 +274,10 @@ class Quaternion(Batched):
             data = self._unit.copy()
         else:
             data = quaternion_data(q, v, check, atol)[0]
-        data.setflags(write=False)
+        if type(data) is np.ndarray:
+            data.setflags(write=False)
+        else:
+            seen(data)
         self._data = data
 
     @classmethod
@@ -276,12 +342,12 @@ class Quaternion(Batched):
     def __add__(self, other: object) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        return Quaternion._wrap(self._combine(other, "+", np.add))
+        return Quaternion._wrap(self._combine(other, "+", add))
 
     def __sub__(self, other: object) -> Quaternion:
         if not isinstance(other, Quaternion):
             return NotImplemented
-        return Quaternion._wrap(self._combine(other, "-", np.subtract))
+        return Quaternion._wrap(self._combine(other, "-", sub))
 
     def __neg__(self) -> Quaternion:
         return Quaternion._wrap(-self._data)

@@ -17,7 +17,8 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from ._checks import FloatArray, _shape_str, describe
-from ._pose import Batched
+from ._pose import Batched, like
+from .core._ops import other
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.rotations import rotx, roty, rotz
@@ -28,6 +29,11 @@ from .printing import STDOUT, trprint
 
 NUMBERS = (int, float, complex, np.number)
 POINTS = (np.ndarray, list, tuple)
+
+
+def other_array(x: object) -> bool:
+    """Whether ``x`` is an array of another library (torch, JAX, ...): points too."""
+    return not isinstance(x, Batched) and other(x) is not None
 
 
 def operand_error(left: object, op: str, right: object) -> TypeError:
@@ -109,7 +115,10 @@ def interp_ends(
         raise TypeError(
             f"s: missing; expected interp(other, s), interp(s) or n=, got interp({got})"
         )
-    return a, b, _fractions(s, n)
+    t = _fractions(s, n)
+    if type(b) is not np.ndarray:  # another library's arrays: the identity and n= in it
+        return like(a, b), b, like(t, b)
+    return a, b, t
 
 
 _R = TypeVar("_R", bound="Rotations")

@@ -29,16 +29,19 @@ from ._pose import (
     Batched,
     check_flag,
     scipy_rotation,
+    seen,
 )
-from ._quaternion import Quaternion, check_unit, quaternion_data, real_number
+from ._quaternion import Quaternion, check_unit, foreign_unit, quaternion_data, real_number
 from ._rotations import (
     POINTS,
     Rotations,
     interp_ends,
     operand_error,
+    other_array,
     overflow_error,
     points_error,
 )
+from .core._ops import foreign
 from .core.average import qmean
 from .core.interp import qslerp
 from .core.quaternions import (
@@ -56,6 +59,16 @@ from .core.random import rand_q
 __all__ = ["Quaternion", "UnitQuaternion"]
 
 
+def angle_of(r: Any) -> Any:
+    """``atan2(|v|, |s|)`` of quaternions of another library, with the norm taken from its
+    square and a double where at ``v = 0`` (finite gradients at the identity)."""
+    xp = foreign((r,))
+    n2 = r[..., 1] * r[..., 1] + r[..., 2] * r[..., 2] + r[..., 3] * r[..., 3]
+    zero = n2 == 0.0
+    n = xp.where(zero, xp.zeros_like(n2), xp.sqrt(xp.where(zero, xp.ones_like(n2), n2)))
+    return xp.atan2(n, xp.abs(r[..., 0]))
+
+
 def _unit_data(x: object, v: object, check: bool, atol: float | None) -> FloatArray:
     """Unit quaternions from quaternions ``(..., 4)``, ``(s, v)``, rotations or objects."""
     if not check and type(x) is np.ndarray and x.dtype == np.float64 and x.shape[-1:] == (4,):
@@ -69,6 +82,8 @@ def _unit_data(x: object, v: object, check: bool, atol: float | None) -> FloatAr
         )
     data, unit = quaternion_data(x, v, check, atol)
     if check and not unit:
+        if type(data) is not np.ndarray:
+            return foreign_unit(data, atol)
         check_unit(data, atol)
     return data
 
@@ -133,7 +148,10 @@ class UnitQuaternion(Quaternion, Rotations):
     ) -> None:
         check = check_flag(check)
         data = self._unit.copy() if q is None and v is None else _unit_data(q, v, check, atol)
-        data.setflags(write=False)
+        if type(data) is np.ndarray:
+            data.setflags(write=False)
+        else:
+            seen(data)
         self._data = data
 
     @classmethod
@@ -277,7 +295,7 @@ class UnitQuaternion(Quaternion, Rotations):
         t = type(other)
         if t is UnitQuaternion or t is Quaternion:
             return t._wrap(self._combine(other, "*", qqmul))
-        if isinstance(other, POINTS):
+        if isinstance(other, POINTS) or other_array(other):
             try:
                 return qvmul(self._data, other)
             except ValueError as exc:
@@ -311,6 +329,8 @@ class UnitQuaternion(Quaternion, Rotations):
         array([ 1., -0., -0., -0.])
         """
         a = self._data
+        if type(a) is not np.ndarray:
+            return UnitQuaternion._wrap(foreign((a,)).where(a[..., :1] < 0.0, -a, a))
         return UnitQuaternion._wrap(np.where(a[..., :1] < 0.0, -a, a))
 
     def dot(self, other: UnitQuaternion) -> Any:
@@ -360,6 +380,9 @@ class UnitQuaternion(Quaternion, Rotations):
         f = unit_factor(unit)
         a, b = self._pair(other, "angle")
         r = qqmul(qconj(a), b)
+        if type(r) is not np.ndarray:
+            theta = 2.0 * angle_of(r)
+            return theta / f if f != 1.0 else theta
         n = np.hypot(np.hypot(r[..., 1], r[..., 2]), r[..., 3])
         theta = 2.0 * np.arctan2(n, np.abs(r[..., 0]))
         return theta / f if f != 1.0 else theta

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, stacked
+from ._pose import Batched, check_flag, check_rotations, first_bad, seen, stacked
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
 from .core.rotations import default_atol
@@ -163,7 +163,10 @@ class SE3(MatrixPose):
             data = r2t(_rotation_in(T, check, atol))
         else:
             data = matrix_data(stacked(T, SE3), "T", (4, 4), check, atol, check_transforms)
-        data.setflags(write=False)
+        if type(data) is np.ndarray:
+            data.setflags(write=False)
+        else:
+            seen(data)
         self._data = data
 
     # -- constructors ---------------------------------------------------------------------

@@ -29,11 +29,14 @@ import numpy as np
 from ._checks import FloatArray, _shape_str, as_shaped, describe
 from ._pose import (
     Batched,
+    batch_broadcast,
     check_flag,
     check_rotations,
     is_scipy_rotation,
+    own,
     owned_copy,
     scipy_rotation,
+    seen,
     stacked,
 )
 from ._rotations import (
@@ -41,15 +44,17 @@ from ._rotations import (
     Rotations,
     interp_ends,
     operand_error,
+    other_array,
     overflow_error,
     points_error,
 )
+from .core._ops import foreign, generic_in, other
 from .core.average import angdist, trmean
 from .core.interp import trinterp
 from .core.lie import tr2adjoint, trexp, trlog
 from .core.quaternions import q2r, q2xyzw, r2q
 from .core.random import rand_r
-from .core.rotations import trnorm
+from .core.rotations import generic_rotation_in, generic_tol, trnorm
 from .core.transforms import homtrans
 from .printing import trprint
 from .quaternion import UnitQuaternion
@@ -59,6 +64,7 @@ __all__ = ["SO3"]
 _M = TypeVar("_M", bound="MatrixPose")
 _new = object.__new__
 _F64 = np.dtype(np.float64)
+_ND = np.ndarray
 _CONVERT = "SO3(q), SE3(R, t), SE3(q, t), T.SO3(), R.UnitQuaternion(), T.UnitQuaternion()"
 
 
@@ -81,10 +87,45 @@ def matrix_data(
             f"{name}: expected an array of shape (..., {trail[0]}, {trail[1]}), got a "
             f"{describe(x)}; convert between classes with {_CONVERT}"
         )
+    if type(x) is not _ND and (xp := other(x)) is not None:
+        return foreign_matrices(x, xp, name, trail, check, atol)
     a = as_shaped(x, name, trail, finite=check)
     if check:
         validate(a, name, atol)
     return owned_copy(a, x)
+
+
+def foreign_matrices(
+    x: Any, xp: Any, name: str, trail: tuple[int, int], check: bool, atol: float | None
+) -> Any:
+    """:func:`matrix_data` for an array of another library (namespace ``xp``): the shape
+    and dtype always checked; with ``check``, rotations (``trail`` (3, 3)) or rigid
+    transforms ((4, 4)) refused as by the core (eager: ``ValueError``; traced: NaN)."""
+    shape = tuple(getattr(x, "shape", ()))
+    if len(shape) < 2 or shape[-2:] != trail:
+        want = f"(..., {trail[0]}, {trail[1]})"
+        raise ValueError(f"{name}: expected shape {want}, got shape {_shape_str(shape)}")
+    if not check:
+        a, _ = generic_in(x, xp, name, trail, finite=False)
+        return own(a)
+    _, ops, a = generic_rotation_in(xp, x, name, True, atol)
+    if trail == (4, 4):
+        tol = generic_tol(ops, atol)
+        b = [ops.abs(a[..., 3, k]) for k in range(3)] + [ops.abs(a[..., 3, 3] - 1.0)]
+        worst = ops.maximum(ops.maximum(b[0], b[1]), ops.maximum(b[2], b[3]))
+        ops.refuse(
+            worst > tol,
+            f"{name}: expected a rigid transform with bottom row (0, 0, 0, 1) to within {tol:g}",
+        )
+    return own(ops.out(a, 2))
+
+
+def foreign_product(a: Any, b: Any, left: Batched, right: Batched) -> Any:
+    """``a @ b`` for the arrays of another library (both of one library: else TypeError)."""
+    foreign((a, b))
+    name = type(left).__name__
+    batch_broadcast(a, b, 2, f"{name} * {name}", left.shape, right.shape)
+    return a @ b
 
 
 class MatrixPose(Rotations):
@@ -150,6 +191,8 @@ class MatrixPose(Rotations):
         cls = type(self)
         if type(other) is cls:
             a, b = self._data, other._data
+            if type(a) is not _ND or type(b) is not _ND:
+                return cls._wrap(foreign_product(a, b, self, other))
             if a.ndim == 2 and b.ndim == 2:
                 out = a.dot(b)  # the BLAS product of a @ b, at half of matmul's overhead
             else:
@@ -164,7 +207,7 @@ class MatrixPose(Rotations):
             obj = _new(cls)
             obj._data = out
             return obj
-        if isinstance(other, POINTS):
+        if isinstance(other, POINTS) or other_array(other):
             try:
                 return homtrans(self._data, other)
             except ValueError as exc:
@@ -197,7 +240,8 @@ class MatrixPose(Rotations):
                 f"x: expected an array of shape {shapes}, got a {describe(x)} "
                 "(a Twist3 maps to SE3 with tw.exp())"
             )
-        got = _shape_str(np.asarray(x).shape)
+        shape = getattr(x, "shape", None)
+        got = _shape_str(tuple(shape) if shape is not None else np.shape(x))  # type: ignore[call-overload]
         return ValueError(f"x: expected shape {shapes} for {cls.__name__}, got shape {got}")
 
     @classmethod
@@ -508,7 +552,10 @@ class SO3(MatrixPose):
             data = np.array(R.as_matrix(), dtype=np.float64)  # type: ignore[attr-defined]
         else:
             data = matrix_data(stacked(R, SO3), "R", (3, 3), check, atol)
-        data.setflags(write=False)
+        if type(data) is _ND:
+            data.setflags(write=False)
+        else:
+            seen(data)
         self._data = data
 
     # -- constructors and operations ------------------------------------------------------
@@ -550,7 +597,8 @@ class SO3(MatrixPose):
         >>> SO3.Rx(0.3).inv().isclose(SO3.Rx(-0.3))
         True
         """
-        return type(self)._wrap(np.swapaxes(self._data, -1, -2))
+        a = self._data
+        return type(self)._wrap(a.swapaxes(-1, -2) if type(a) is _ND else a.mT)
 
     def UnitQuaternion(self) -> UnitQuaternion:
         """The unit quaternions of the rotations, with ``s >= 0`` (:func:`~posekit.r2q`).

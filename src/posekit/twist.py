@@ -38,7 +38,8 @@ from ._checks import (
     describe,
     raise_where,
 )
-from ._pose import Batched, owned_copy, real_scalar
+from ._pose import Batched, own, owned_copy, real_scalar, seen
+from .core._ops import generic_in, other, tracing
 from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.rotations import default_atol, skewa, vexa
 from .se3 import SE3
@@ -72,8 +73,43 @@ def _check_se3(X: FloatArray) -> None:
     )
 
 
+def _foreign_twists(x: Any, xp: Any) -> Any:
+    """:func:`_twist_data` for an array of another library (namespace ``xp``)."""
+    shape = tuple(x.shape)
+    if len(shape) >= 1 and shape[-1] == 6:
+        a, ops = generic_in(x, xp, "S", (6,))
+        return own(ops.out(a, 1))
+    if len(shape) >= 2 and shape[-2:] == (4, 4):
+        a, ops = generic_in(x, xp, "S", (4, 4))
+        bottom = xp.max(xp.abs(a[..., 3, :]), axis=-1)
+        ops.refuse(bottom > 0.0, "S: expected an se(3) matrix with bottom row (0, 0, 0, 0)")
+        W = a[..., :3, :3]
+        big = ops.maximum(xp.max(xp.abs(W), axis=(-2, -1)), 1.0)
+        tol = (1e-4 if xp.finfo(a.dtype).bits == 32 else 2e-6) * big
+        ops.refuse(
+            xp.max(xp.abs(W + W.mT), axis=(-2, -1)) > tol,
+            "S: expected an se(3) matrix whose upper-left 3x3 block is skew-symmetric",
+        )
+        return ops.out(vexa(a), 1)
+    raise ValueError(
+        "S: expected shape (..., 6) (twists) or (..., 4, 4) (se(3) matrices), got shape "
+        f"{_shape_str(shape)}"
+    )
+
+
+def _foreign_parts(xp: Any, v: object, w: object) -> Any:
+    """Twists ``(v, ω)`` from parts of another library's arrays, shape ``(batch, 6)``."""
+    a, ops = generic_in(v, xp, "v", (3,))
+    b, ops_w = generic_in(w, xp, "w", (3,))
+    ops.merge(ops_w)
+    broadcast_shapes(tuple(a.shape[:-1]), tuple(b.shape[:-1]), ("v", "w"))
+    return ops.out(ops.stack([a[..., k] for k in range(3)] + [b[..., k] for k in range(3)]), 1)
+
+
 def _twist_data(x: object) -> FloatArray:
     """A private copy of twists from vectors ``(..., 6)`` or se(3) matrices ``(..., 4, 4)``."""
+    if (xp := other(x)) is not None:
+        return _foreign_twists(x, xp)
     a = as_real(x, "S")
     if a.ndim >= 1 and a.shape[-1] == 6:
         return owned_copy(a, x)
@@ -126,7 +162,9 @@ class Twist3(Batched):
 
     def __init__(self, S: object = None, w: object = None, /) -> None:
         data: FloatArray
-        if w is not None:
+        if w is not None and (xp := other(S, w)) is not None:
+            data = _foreign_parts(xp, S, w)
+        elif w is not None:
             data = _joined(as_shaped(S, "v", (3,)), as_shaped(w, "w", (3,)), ("v", "w"))
         elif S is None:
             data = self._unit.copy()
@@ -141,7 +179,10 @@ class Twist3(Batched):
             )
         else:
             data = _twist_data(S)
-        data.setflags(write=False)
+        if type(data) is np.ndarray:
+            data.setflags(write=False)
+        else:
+            seen(data)
         self._data = data
 
     # -- screws ---------------------------------------------------------------------------
@@ -256,7 +297,12 @@ class Twist3(Batched):
         >>> Twist3([0, 0, 2, 0, 0, 4]).unit().S
         array([0. , 0. , 0.5, 0. , 0. , 1. ])
         """
-        theta = np.asarray(self.theta)
+        theta = self.theta
+        if (xp := other(theta)) is not None:  # another library: eager refusal, NaN if traced
+            if not tracing(theta) and bool(xp.any(theta == 0.0)):
+                raise ValueError("S: the zero twist has no unit twist")
+            return Twist3._wrap(self._data / theta[..., None])
+        theta = np.asarray(theta)
         raise_where(theta == 0.0, "S: the zero twist has no unit twist")
         return Twist3._wrap(self._data / theta[..., None])
 
@@ -343,7 +389,7 @@ class Twist3(Batched):
         if not isinstance(T, SE3):
             raise TypeError(f"T: expected an SE3, got {describe(T)}")
         broadcast_shapes(T.shape, self.shape, ("T", "the twists"))
-        return Twist3._wrap(np.matmul(tr2adjoint(T.A), self._data[..., None])[..., 0])
+        return Twist3._wrap((tr2adjoint(T.A) @ self._data[..., None])[..., 0])
 
     def jacl(self, inv: bool = False) -> FloatArray:
         """The left Jacobians of SE(3) at the twists, or their inverses (:func:`~posekit.trjacl`).

@@ -447,8 +447,9 @@ class GenericOps:
 
     def refuse(self, bad: Any, message: str) -> None:
         """A failed value check: ``ValueError`` (with the first batch index) on an eager
-        array; under tracing, ``bad`` is kept so that :meth:`out` puts NaN there."""
-        if self.traced:
+        array; under tracing, ``bad`` is kept so that :meth:`out` puts NaN there (also
+        when only ``bad`` is traced: a concrete array closed over by ``jax.jit``)."""
+        if self.traced or tracing(bad):
             self.bad = bad if self.bad is None else (self.bad | bad)
             return
         xp = self.xp
