@@ -169,6 +169,19 @@ def _ops(a: dict[str, Any]) -> dict[str, Any]:
         "Twist3.exp": tw.exp().A,
         "Twist3.S": Twist3(tw.v, tw.w).S,
         "Twist3(SE3)": Twist3(T2).S,
+        "Twist3.jacl": tw.jacl(),
+        "SE3.from_tq": SE3.from_tq(T.t, q.A).A,
+        "SE3.to_3x4": T.to_3x4(),
+        "SE3.from_3x4": SE3.from_3x4(T2.to_3x4()).A,
+        "SE3.x": T.x,
+        "UQ.s": q.s,
+        "UQ.dot": q.dot(q2),
+        "UQ(s,v)": UnitQuaternion(q.s, q.v).A,
+        "SE3.Ad": T.Ad(),
+        "SE3.norm": T.norm().A,
+        "SO3.angle": R.angle(R2),
+        "SO3.angvec": R2.angvec()[1],
+        "SO3.mean": R2.mean().A,
     }
     return out
 

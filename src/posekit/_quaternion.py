@@ -209,7 +209,8 @@ class Quaternion(Batched):
     @property
     def s(self) -> Any:
         """The scalar part, shape ``(...)`` (a scalar for one quaternion)."""
-        return self._data[..., 0][()]
+        a = self._data[..., 0]
+        return a[()] if type(a) is np.ndarray else a
 
     @property
     def v(self) -> FloatArray:

@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, seen, stacked
+from ._pose import Batched, check_flag, check_rotations, first_bad, own, seen, stacked
+from .core._ops import generic_in, other
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
 from .core.rotations import default_atol
@@ -37,6 +38,11 @@ from .quaternion import UnitQuaternion
 from .so3 import SO3, MatrixPose, matrix_data
 
 __all__ = ["SE3"]
+
+
+def _item(a: Any) -> Any:
+    """``a[()]`` (a NumPy scalar for one pose); other libraries' arrays as they are."""
+    return a[()] if type(a) is np.ndarray else a
 
 
 def check_transforms(T: FloatArray, name: str, atol: float | None) -> None:
@@ -296,17 +302,17 @@ class SE3(MatrixPose):
     @property
     def x(self) -> Any:
         """The x components of the translations, shape ``(...)`` (a scalar for one pose)."""
-        return self._data[..., 0, 3][()]
+        return _item(self._data[..., 0, 3])
 
     @property
     def y(self) -> Any:
         """The y components of the translations, shape ``(...)``."""
-        return self._data[..., 1, 3][()]
+        return _item(self._data[..., 1, 3])
 
     @property
     def z(self) -> Any:
         """The z components of the translations, shape ``(...)``."""
-        return self._data[..., 2, 3][()]
+        return _item(self._data[..., 2, 3])
 
     def inv(self) -> SE3:
         """The inverses in closed form, ``[[Rᵀ, -Rᵀ t], [0, 1]]`` (:func:`~posekit.trinv`).
@@ -397,7 +403,9 @@ class SE3(MatrixPose):
         array([ True,  True,  True,  True])
         """
         check = check_flag(check)
-        quat = UnitQuaternion(as_shaped(q, "q", (4,), finite=check), check=check, atol=atol)
+        if other(q) is None:
+            q = as_shaped(q, "q", (4,), finite=check)
+        quat = UnitQuaternion(q, check=check, atol=atol)
         return cls._wrap(rt2tr(q2r(quat.A), t))
 
     def to_3x4(self) -> FloatArray:
@@ -413,7 +421,8 @@ class SE3(MatrixPose):
         >>> SE3.Trans(1, 2, 3).to_3x4()[:, 3]
         array([1., 2., 3.])
         """
-        return self._data[..., :3, :].copy()
+        a = self._data[..., :3, :]
+        return a.copy() if type(a) is np.ndarray else own(a)
 
     @classmethod
     def from_3x4(cls, M: object, *, check: bool = True, atol: float | None = None) -> SE3:
@@ -437,6 +446,10 @@ class SE3(MatrixPose):
         True
         """
         check = check_flag(check)
+        if (xp := other(M)) is not None:  # another library: validated as T by SE3(T)
+            m, ops = generic_in(M, xp, "M", (3, 4), finite=check)
+            bottom = ops.stack([0.0, 0.0, 0.0, xp.ones_like(m[..., 0, 0])])
+            return cls(xp.concat([m, bottom[..., None, :]], axis=-2), check=check, atol=atol)
         m = as_shaped(M, "M", (3, 4), finite=check)
         if check:
             check_rotations(m[..., :3], "M", atol, "rows [R | t] with a rotation R")
