@@ -397,3 +397,14 @@ def test_jax_gradients_finite(point: str) -> None:
     if point != "pi":
         jac = jax.jacfwd(_chains(pk)["trlog(trexp)"])(jnp.asarray(_POINTS[point]))
         np.testing.assert_allclose(np.asarray(jac), np.eye(3), atol=1e-12)
+
+
+def test_a_missing_array_api_compat_is_named_with_the_install_command() -> None:
+    pytest.importorskip("torch")
+    code = (
+        "import sys; sys.modules['array_api_compat'] = None; import torch, posekit as pk\n"
+        "try:\n    pk.rotx(torch.tensor([0.1]))\nexcept ImportError as e:\n    print(e)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    assert "posekit needs array-api-compat for torch arrays" in out.stdout
+    assert "posekit[torch]" in out.stdout

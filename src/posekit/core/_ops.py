@@ -370,8 +370,14 @@ def foreign(args: Sequence[Any]) -> Any:
             + " and ".join(sorted(libs))
             + "; convert them to one library first"
         )
-    from array_api_compat import array_namespace
-
+    try:
+        from array_api_compat import array_namespace
+    except ImportError:
+        lib = next(iter(libs))
+        raise ImportError(
+            f"posekit needs array-api-compat for {lib} arrays: pip install array-api-compat "
+            f"(or the extra, e.g. pip install 'posekit[{lib}]')"
+        ) from None
     return array_namespace(*arrays)
 
 
