@@ -39,7 +39,7 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 
 from ._checks import FloatArray, _shape_str, boolean, describe, finite_scalar
-from .core._ops import foreign, other, tracing
+from .core._ops import eager_foreign, eager_other, tracing
 from .core.random import batch_shape
 from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
 from .core.rotations import close_atol
@@ -112,7 +112,7 @@ def stacked(x: object, cls: type[Batched]) -> object:
                     f"got {describe(e)} at index {k}"
                 )
             parts.append(e._data if isinstance(e, cls) else e)
-        if (xp := other(*parts)) is not None:
+        if (xp := eager_other(*parts)) is not None:
             return xp.stack([xp.asarray(p) for p in parts])
         try:
             return np.array(parts)
@@ -170,7 +170,7 @@ def own(a: Any) -> Any:
         return a
     if lib == "torch":
         return a.clone()
-    return foreign((a,)).asarray(a, copy=True)
+    return eager_foreign((a,)).asarray(a, copy=True)
 
 
 def like(x: object, ref: Any) -> Any:
@@ -180,7 +180,7 @@ def like(x: object, ref: Any) -> Any:
         return x
     from array_api_compat import device
 
-    return foreign((ref,)).asarray(x, dtype=ref.dtype, device=device(ref))
+    return eager_foreign((ref,)).asarray(x, dtype=ref.dtype, device=device(ref))
 
 
 def host(a: Any) -> FloatArray | None:
@@ -385,7 +385,7 @@ class Batched:
             if not isinstance(p, cls):
                 raise TypeError(f"items[{k}]: expected {cls.__name__}, got {describe(p)}")
         parts = [p._data for p in objs]
-        if (xp := other(*parts)) is not None:
+        if (xp := eager_other(*parts)) is not None:
             return cls._wrap(_joined(xp, objs, len(cls._trail)))
         parts = [p._data if p.shape else p._data[None] for p in objs]
         try:
@@ -437,7 +437,7 @@ class Batched:
         return tuple(range(-len(self._trail), 0))
 
     def _foreign_eq(self, a: Any, b: Any) -> Any:
-        xp = foreign((a, b))
+        xp = eager_foreign((a, b))
         axes = self._axes()
         eq = xp.all(a == b, axis=axes)
         if self._double_cover:
@@ -445,7 +445,7 @@ class Batched:
         return eq
 
     def _foreign_close(self, a: Any, b: Any, atol: float | None) -> Any:
-        xp = foreign((a, b))
+        xp = eager_foreign((a, b))
         ref = np.empty(0, dtype=np.float32 if xp.finfo(a.dtype).bits == 32 else np.float64)
         tol = close_atol(ref, atol)
         axes = self._axes()

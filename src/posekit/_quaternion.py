@@ -34,7 +34,7 @@ from ._pose import (
     stacked,
 )
 from ._rotations import NUMBERS, POINTS, Rotations
-from .core._ops import GenericOps, foreign, generic_in, other, tracing
+from .core._ops import GenericOps, eager_foreign, eager_other, generic_in, tracing
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
 from .core.rotations import default_atol, generic_tol
 
@@ -86,7 +86,7 @@ def foreign_unit(q: Any, atol: float | None, name: str = "q") -> Any:
     (traced) the quaternions whose norm is off 1 by more than the tolerance."""
     from array_api_compat import device
 
-    ops = GenericOps(foreign((q,)), q.dtype, device(q), tracing(q))
+    ops = GenericOps(eager_foreign((q,)), q.dtype, device(q), tracing(q))
     tol = generic_tol(ops, atol)
     n2 = q[..., 0] * q[..., 0] + q[..., 1] * q[..., 1] + q[..., 2] * q[..., 2]
     n2 = n2 + q[..., 3] * q[..., 3]
@@ -101,7 +101,7 @@ def foreign_unit(q: Any, atol: float | None, name: str = "q") -> Any:
 
 def _joined(s: object, v: object, check: bool) -> FloatArray:
     """Quaternions ``(s, v)`` from scalar parts ``(...)`` and vector parts ``(..., 3)``."""
-    if (xp := other(s, v)) is not None:
+    if (xp := eager_other(s, v)) is not None:
         return _foreign_joined(xp, s, v, check)
     a = as_real(s, "s", finite=check)
     b = as_shaped(v, "v", (3,), finite=check)
@@ -141,7 +141,7 @@ def quaternion_data(
         xyzw = x.as_quat(canonical=True)  # type: ignore[attr-defined]
         return xyzw2q(np.asarray(xyzw, dtype=np.float64)), True
     x1 = stacked(x, Quaternion)
-    if (xp := other(x1)) is not None:
+    if (xp := eager_other(x1)) is not None:
         return foreign_quaternions(x1, xp, check, atol)
     a = as_real(x1, "q", finite=False)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
@@ -251,7 +251,7 @@ class Quaternion(Batched):
     def _combine(self, other: Quaternion, op: str, f: Any) -> FloatArray:
         a, b = self._data, other._data
         if f is not qqmul and (type(a) is not np.ndarray or type(b) is not np.ndarray):
-            foreign((a, b))  # one library, else TypeError (qqmul says so itself)
+            eager_foreign((a, b))  # one library, else TypeError (qqmul says so itself)
         try:
             out: FloatArray = f(a, b)
         except (ValueError, RuntimeError):  # RuntimeError: torch's broadcasting error

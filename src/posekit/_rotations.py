@@ -18,7 +18,7 @@ import numpy as np
 
 from ._checks import FloatArray, _shape_str, describe
 from ._pose import Batched, like
-from .core._ops import other
+from .core._ops import eager_other
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
 from .core.euler import eul2r, eul2tr, euler2r, euler2tr, tr2eul, tr2euler
 from .core.rotations import rotx, roty, rotz
@@ -33,7 +33,7 @@ POINTS = (np.ndarray, list, tuple)
 
 def other_array(x: object) -> bool:
     """Whether ``x`` is an array of another library (torch, JAX, ...): points too."""
-    return not isinstance(x, Batched) and other(x) is not None
+    return not isinstance(x, Batched) and eager_other(x) is not None
 
 
 def operand_error(left: object, op: str, right: object) -> TypeError:

@@ -29,7 +29,7 @@ import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
 from ._pose import Batched, check_flag, check_rotations, first_bad, own, seen, stacked
-from .core._ops import generic_in, other
+from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
 from .core.rotations import default_atol
@@ -403,7 +403,7 @@ class SE3(MatrixPose):
         array([ True,  True,  True,  True])
         """
         check = check_flag(check)
-        if other(q) is None:
+        if eager_other(q) is None:
             q = as_shaped(q, "q", (4,), finite=check)
         quat = UnitQuaternion(q, check=check, atol=atol)
         return cls._wrap(rt2tr(q2r(quat.A), t))
@@ -446,7 +446,7 @@ class SE3(MatrixPose):
         True
         """
         check = check_flag(check)
-        if (xp := other(M)) is not None:  # another library: validated as T by SE3(T)
+        if (xp := eager_other(M)) is not None:  # another library: validated as T by SE3(T)
             m, ops = generic_in(M, xp, "M", (3, 4), finite=check)
             bottom = ops.stack([0.0, 0.0, 0.0, xp.ones_like(m[..., 0, 0])])
             return cls(xp.concat([m, bottom[..., None, :]], axis=-2), check=check, atol=atol)

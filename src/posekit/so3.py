@@ -48,7 +48,7 @@ from ._rotations import (
     overflow_error,
     points_error,
 )
-from .core._ops import foreign, generic_in, other
+from .core._ops import eager_foreign, eager_other, generic_in
 from .core.average import angdist, trmean
 from .core.interp import trinterp
 from .core.lie import tr2adjoint, trexp, trlog
@@ -87,7 +87,7 @@ def matrix_data(
             f"{name}: expected an array of shape (..., {trail[0]}, {trail[1]}), got a "
             f"{describe(x)}; convert between classes with {_CONVERT}"
         )
-    if type(x) is not _ND and (xp := other(x)) is not None:
+    if type(x) is not _ND and (xp := eager_other(x)) is not None:
         return foreign_matrices(x, xp, name, trail, check, atol)
     a = as_shaped(x, name, trail, finite=check)
     if check:
@@ -122,7 +122,7 @@ def foreign_matrices(
 
 def foreign_product(a: Any, b: Any, left: Batched, right: Batched) -> Any:
     """``a @ b`` for the arrays of another library (both of one library: else TypeError)."""
-    foreign((a, b))
+    eager_foreign((a, b))
     name = type(left).__name__
     batch_broadcast(a, b, 2, f"{name} * {name}", left.shape, right.shape)
     return a @ b

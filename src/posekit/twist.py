@@ -39,7 +39,7 @@ from ._checks import (
     raise_where,
 )
 from ._pose import Batched, own, owned_copy, real_scalar, seen
-from .core._ops import generic_in, other, tracing
+from .core._ops import eager_other, generic_in, tracing
 from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.rotations import default_atol, skewa, vexa
 from .se3 import SE3
@@ -108,7 +108,7 @@ def _foreign_parts(xp: Any, v: object, w: object) -> Any:
 
 def _twist_data(x: object) -> FloatArray:
     """A private copy of twists from vectors ``(..., 6)`` or se(3) matrices ``(..., 4, 4)``."""
-    if (xp := other(x)) is not None:
+    if (xp := eager_other(x)) is not None:
         return _foreign_twists(x, xp)
     a = as_real(x, "S")
     if a.ndim >= 1 and a.shape[-1] == 6:
@@ -162,7 +162,7 @@ class Twist3(Batched):
 
     def __init__(self, S: object = None, w: object = None, /) -> None:
         data: FloatArray
-        if w is not None and (xp := other(S, w)) is not None:
+        if w is not None and (xp := eager_other(S, w)) is not None:
             data = _foreign_parts(xp, S, w)
         elif w is not None:
             data = _joined(as_shaped(S, "v", (3,)), as_shaped(w, "w", (3,)), ("v", "w"))
@@ -298,7 +298,7 @@ class Twist3(Batched):
         array([0. , 0. , 0.5, 0. , 0. , 1. ])
         """
         theta = self.theta
-        if (xp := other(theta)) is not None:  # another library: eager refusal, NaN if traced
+        if (xp := eager_other(theta)) is not None:  # another library: eager refusal, NaN if traced
             if not tracing(theta) and bool(xp.any(theta == 0.0)):
                 raise ValueError("S: the zero twist has no unit twist")
             return Twist3._wrap(self._data / theta[..., None])

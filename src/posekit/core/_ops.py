@@ -563,6 +563,20 @@ def other(*args: Any) -> Any:
     return None
 
 
+def eager_other(*args: Any) -> Any:
+    """:func:`other` for callers with no lazy path (the classes): None for Dask arrays,
+    which then meet the NumPy path's refusal ("compute first")."""
+    xp = other(*args)
+    return None if xp is LAZY else xp
+
+
+def eager_foreign(args: Sequence[Any]) -> Any:
+    """:func:`foreign` for callers with no lazy path: None for Dask arrays (as
+    :func:`eager_other`)."""
+    xp = foreign(args)
+    return None if xp is LAZY else xp
+
+
 def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:
     """Send calls with non-NumPy arrays to ``generic(xp, *args, **kwargs)``.
 
