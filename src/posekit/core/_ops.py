@@ -402,6 +402,24 @@ class GenericOps:
     def where(self, cond: Any, a: Any, b: Any) -> Any:
         return self.xp.where(cond, self.const(a), self.const(b))
 
+    @staticmethod
+    def stop(x: Any) -> Any:
+        """``x`` cut from automatic differentiation (``detach`` on PyTorch,
+        ``lax.stop_gradient`` on JAX; unchanged on libraries without autodiff)."""
+        lib = type(x).__module__.partition(".")[0]
+        if lib == "torch":
+            return x.detach()
+        if lib in ("jax", "jaxlib"):  # a JAX array: jax is imported
+            return sys.modules["jax"].lax.stop_gradient(x)
+        return x
+
+    def inv_norm(self, n2: Any) -> Any:
+        """``1 / sqrt(n2)``, exactly 1 where ``n2`` is 1 to 4 eps (a unit input kept as is),
+        with the derivative of ``1 / sqrt(n2)`` there too (not the snapped constant's 0)."""
+        g = 1.0 / self.sqrt(n2)
+        tol = 4.0 * float(self.xp.finfo(self.dtype).eps)
+        return self.where(self.abs(n2 - 1.0) <= tol, 1.0 + (g - self.stop(g)), g)
+
     def wrap(self, a: Any) -> Any:
         a = self.where(a > PI, a - TWO_PI, a)
         return self.where(a <= -PI, a + TWO_PI, a)

@@ -101,9 +101,12 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
 
 def _x_angvec(xp: Any, theta: object, v: object, unit: str = "rad", hom: bool = False) -> Any:
     f = unit_factor(unit)
-    t, ops = generic_in(theta, xp, "theta", ())
     va, o2 = generic_in(v, xp, "v", (3,))
-    ops.merge(o2)
+    if isinstance(theta, (int, float)):  # a Python angle takes v's dtype, not the default
+        t, ops = o2.const(float(theta)), o2
+    else:
+        t, ops = generic_in(theta, xp, "theta", ())
+        ops.merge(o2)
     t = t * f
     c = cols(va, 3)
     n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
@@ -205,6 +208,12 @@ def tr2angvec(
     ------
     ValueError
         For a matrix that is not a rotation (``check=True``).
+
+    Notes
+    -----
+    Gradients (PyTorch, JAX): at the identity θ = |ω| and the axis are not
+    differentiable; both gradients are 0 there (finite). At θ = π the axis sign is
+    arbitrary and the gradient is that of the returned axis's branch.
 
     Examples
     --------

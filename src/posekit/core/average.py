@@ -113,8 +113,7 @@ def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple
 
 def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) -> Any:
     c, n2, ops = _x_quat(xp, q)
-    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
-    f = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    f = ops.inv_norm(n2)
     return ops.out(_x_qmean_of(ops, ops.stack([e * f for e in c]), weights, axis)[0], 1)
 
 

@@ -465,6 +465,11 @@ def tr2eul(
         For a matrix that is not a rotation (``check=True``): a reflection, or
         ``|RᵀR - I| > atol``.
 
+    Notes
+    -----
+    Gradients (PyTorch, JAX): as :func:`tr2euler`; at gimbal lock (θ = 0 or π)
+    the gradients of φ and θ are 0 and that of ψ a unit vector.
+
     Examples
     --------
     >>> import posekit as pk
@@ -622,6 +627,14 @@ def tr2euler(
     ------
     ValueError
         For a bad ``seq``, or a matrix that is not a rotation (``check=True``).
+
+    Notes
+    -----
+    Gradients (PyTorch, JAX): exact away from gimbal lock (large, ~1/sin b, just
+    beside it, as the map is). At the lock the angles are not differentiable; the
+    gradient is that of the lock branch: 0 for ``a`` (held at 0) and for the middle
+    angle ``b``, and for ``c`` a unit vector (c is the free angle about the locked axis),
+    so ``|J| = 1``.
 
     Examples
     --------

@@ -99,8 +99,7 @@ def _flat(T: object) -> list[float] | None:
 
 def _x_unit(xp: Any, q: object, name: str) -> tuple[list[Any], GenericOps]:
     c, n2, ops = _x_quat(xp, q, name)
-    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
-    f = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    f = ops.inv_norm(n2)
     return [e * f for e in c], ops
 
 

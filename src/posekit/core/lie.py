@@ -401,6 +401,13 @@ def trlog(
     ValueError
         For a matrix that is not a rotation or a rigid transform (``check=True``).
 
+    Notes
+    -----
+    Gradients (PyTorch, JAX): exact everywhere, ``d log(R Exp(δ)) / dδ = trjacr(ω)⁻¹``
+    (the Taylor branches near 0 and π have exact derivatives). At θ = π, where log jumps
+    from ω to -ω, the gradient is that of the branch of the returned ω: ``trjacr(ω, inv=True)``,
+    finite.
+
     Examples
     --------
     >>> import posekit as pk

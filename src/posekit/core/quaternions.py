@@ -264,6 +264,13 @@ def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArr
         For a matrix that is not a rotation (``check=True``): a reflection such as
         ``diag(1, 1, -1)``, or ``|RᵀR - I| > atol``.
 
+    Notes
+    -----
+    Gradients (PyTorch, JAX): the sign rule s >= 0 makes r2q discontinuous at
+    180 degrees (s = 0); there the gradient is that of the branch of the returned q,
+    ``dq = q ⊗ (0, δ) / 2`` for ``R Exp(δ)``. Where Shepperd's method switches branch the
+    map is smooth on rotations and every branch gives the same tangent gradient.
+
     Examples
     --------
     >>> import posekit as pk
@@ -445,8 +452,7 @@ def qnorm(q: object) -> Any:
 
 def _x_qunit(xp: Any, q: object) -> Any:
     (w, x, y, z), n2, ops = _x_quat(xp, q)
-    tol = 4.0 * float(xp.finfo(ops.dtype).eps)
-    s = ops.where(ops.abs(n2 - 1.0) <= tol, 1.0, 1.0 / ops.sqrt(n2))
+    s = ops.inv_norm(n2)
     return ops.out(ops.stack((w * s, x * s, y * s, z * s)), 1)
 
 
@@ -466,6 +472,11 @@ def qunit(q: object) -> FloatArray:
     ------
     ValueError
         For a zero quaternion.
+
+    Notes
+    -----
+    Gradients (PyTorch, JAX): the derivative of ``q / |q|`` everywhere, also where a
+    unit quaternion is returned as is.
 
     Examples
     --------

@@ -635,16 +635,25 @@ def _x_trnorm(xp: Any, R: object) -> Any:
     if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
         raise ValueError(f"R: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
     a, ops = generic_in(R, xp, "R", shape[-2:])
-    mm = xp.matmul
-    u, sv, vt = xp.linalg.svd(a[..., :3, :3])
+    mm, tr = xp.matmul, xp.matrix_transpose
+    m = a[..., :3, :3]
+    u, sv, vt = xp.linalg.svd(ops.stop(m))
     ops.refuse(
         sv[..., 1] <= 1e-12 * sv[..., 0],
         "R: a matrix has rank below 2; it has no unique nearest rotation",
     )
     d = xp.sign(xp.linalg.det(mm(u, vt)))
     u = xp.concat([u[..., :, :2], u[..., :, 2:] * d[..., None, None]], axis=-1)
+    sv = xp.concat([sv[..., :2], sv[..., 2:] * d[..., None]], axis=-1)
     q = mm(u, vt)
-    q = 1.5 * q - 0.5 * mm(q, mm(xp.matrix_transpose(q), q))
+    # The gradient of the projection without the SVD's 1/(σi² - σj²) (NaN at a rotation):
+    # dQ = U K Vᵀ with K = (M - Mᵀ) / (σi + σj), M = Uᵀ dR V (U, σ signed by det).
+    den = sv[..., :, None] + sv[..., None, :]
+    den = xp.where(den == 0.0, xp.ones_like(den), den)
+    mk = mm(tr(u), mm(m, tr(vt)))
+    lin = mm(u, mm((mk - tr(mk)) / den, vt))
+    q = q + (lin - ops.stop(lin))
+    q = 1.5 * q - 0.5 * mm(q, mm(tr(q), q))
     if shape[-1] == 3:
         return ops.out(q, 2)
     e = [q[..., i, j] for i in range(3) for j in range(3)]
@@ -670,6 +679,13 @@ def trnorm(R: object) -> FloatArray:
     ------
     ValueError
         If a matrix has rank below 2, where no unique nearest rotation exists.
+
+    Notes
+    -----
+    Gradients (PyTorch, JAX): the projection's own derivative
+    ``dQ = U [(M - Mᵀ) / (σᵢ + σⱼ)] Vᵀ``, ``M = Uᵀ dR V`` (U and σ signed by det),
+    not the SVD's, whose ``1 / (σᵢ² - σⱼ²)`` is NaN at a rotation (equal σ); finite and
+    exact at an orthonormal matrix.
 
     Examples
     --------

@@ -167,6 +167,12 @@ def tr2rpy(
         For a bad ``order`` or ``unit``, or a matrix that is not a rotation
         (``check=True``).
 
+    Notes
+    -----
+    Gradients (PyTorch, JAX): as :func:`tr2euler`; at gimbal lock (pitch ±π/2)
+    the gradients of roll and pitch are 0 and that of yaw a unit vector. Where an angle
+    is at the wrap ±π the map jumps; the gradient is that of the returned value's branch.
+
     Examples
     --------
     >>> import posekit as pk
