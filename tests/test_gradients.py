@@ -80,9 +80,17 @@ class Case:
     """``f`` on a flat vector near ``x0``; ``R0`` set for a tangent-space case."""
 
     def __init__(
-        self, f: Callable[[Any], Any], x0: Any, rho: float, R0: np.ndarray | None = None
+        self,
+        f: Callable[[Any], Any],
+        x0: Any,
+        rho: float,
+        R0: np.ndarray | None = None,
+        homogeneous: bool = False,
     ) -> None:
         self.x0, self.rho, self.R0 = np.asarray(x0, dtype=np.float64), rho, R0
+        # a homogeneous map of a vector of length rho (qunit, qinv, ...): its input's
+        # rounding is relative, eps rho, so it is conditioned as at rho = 1
+        self.homogeneous = homogeneous
         self._f = f
 
     def __call__(self, x: Any) -> Any:
@@ -95,9 +103,10 @@ class Case:
 
     def fd(self) -> tuple[np.ndarray, float]:
         """Central differences and their tolerance, relative to the largest entry."""
-        rho = self.rho if self.rho > 0 else 1.0
+        size = self.rho if self.rho > 0 else 1.0
+        rho = 1.0 if self.homogeneous else size
         c = min((EPS / rho) ** (1.0 / 3.0), 0.1)
-        h = c * rho
+        h = c * size
         cols = []
         for i in range(self.x0.size):
             e = np.zeros_like(self.x0)
@@ -217,9 +226,9 @@ def _quat_cases() -> dict[str, Case]:
     cases: dict[str, Case] = {}
     for scale, rho in ((1.0, 1.0), (1e-6, 1e-6), (1e-12, 1e-12), (1e-150, 1e-150)):
         for fn, f in (("qunit", pk.qunit), ("qinv", pk.qinv), ("qnorm", pk.qnorm)):
-            cases[f"{fn} @ |q|={scale:g}"] = Case(f, scale * q, rho)
+            cases[f"{fn} @ |q|={scale:g}"] = Case(f, scale * q, rho, homogeneous=True)
         cases[f"angvec2r(0.5,v) @ |v|={scale:g}"] = Case(
-            lambda v: pk.angvec2r(0.5, v), scale * AXES["g"], rho
+            lambda v: pk.angvec2r(0.5, v), scale * AXES["g"], rho, homogeneous=True
         )
     cases["qqmul"] = Case(lambda x: pk.qqmul(x[:4], x[4:]), np.concatenate([q, p]), 1.0)
     cases["qconj"] = Case(pk.qconj, q, 1.0)
@@ -264,9 +273,9 @@ NOT_DIFFERENTIABLE = {
     "tr2rpy.xyz @ pi@x",  # roll = π: the (-π, π] wrap
     "tr2rpy.zyx @ pi@x",
 }
-# Known limitation, not fixed: qinv = q*/|q|² differentiates through 1/|q|⁴, which
-# overflows for |q| below ~1e-77 (float64) and ~1e-10 (float32).
-_OVERFLOW = {"qinv @ |q|=1e-150": "float64", "qinv @ |q|=1e-12": "float32"}
+# qinv's gradient has 1/|q|⁴, which overflowed below |q| ~ 1e-77 (float64) and ~1e-10
+# (float32) before qinv rescaled there: no case is expected to fail now.
+_OVERFLOW: dict[str, str] = {}
 
 
 def _params(names: Any, dtype: str) -> list[Any]:
@@ -279,7 +288,9 @@ def test_finite_and_modes_agree(name: str) -> None:
     jacs = jacobians(name)
     ref = jacs["torch"]
     # the modes round differently; a Jacobian near a singularity (rho) is conditioned ~1/rho
-    scale = max(1.0, float(np.abs(ref).max())) / min(1.0, CASES[name].rho or 1.0) ** 0.5
+    case = CASES[name]
+    rho = 1.0 if case.homogeneous else min(1.0, case.rho or 1.0)
+    scale = max(1.0, float(np.abs(ref).max())) / rho**0.5
     for mode, j in jacs.items():
         assert np.isfinite(j).all(), (mode, j)
         np.testing.assert_allclose(j, ref, rtol=0, atol=1e-12 * scale, err_msg=mode)

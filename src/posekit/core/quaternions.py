@@ -503,8 +503,16 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
 
 
 def _x_qinv(xp: Any, q: object) -> Any:
-    (w, x, y, z), n2, ops = _x_quat(xp, q)
-    s = 1.0 / n2
+    c, n2, ops = _x_quat(xp, q)
+    # Where 1/|q|⁴ (the gradient's) would overflow, rescale by m = max |q_i| first; m is
+    # cut from the gradient, exact since q*/|q|² does not depend on it.
+    lim = float(xp.finfo(ops.dtype).max) ** -0.5
+    big = ops.maximum(
+        ops.maximum(ops.abs(c[0]), ops.abs(c[1])), ops.maximum(ops.abs(c[2]), ops.abs(c[3]))
+    )
+    m = ops.stop(ops.where(((n2 < lim) | (n2 > 1.0 / lim)) & (big > 0.0), big, 1.0))
+    w, x, y, z = (e / m for e in c)
+    s = 1.0 / (w * w + x * x + y * y + z * z) / m
     return ops.out(ops.stack((w * s, -x * s, -y * s, -z * s)), 1)
 
 
