@@ -230,6 +230,9 @@ def _quat_cases() -> dict[str, Case]:
         cases[f"angvec2r(0.5,v) @ |v|={scale:g}"] = Case(
             lambda v: pk.angvec2r(0.5, v), scale * AXES["g"], rho, homogeneous=True
         )
+    # Shepperd's four branches tie (trace = r11 = r22 = r33 = 0): smooth on rotations
+    tie = np.asarray(pk.trexp(2 * np.pi / 3 * np.ones(3) / np.sqrt(3)))
+    cases["r2q @ Shepperd tie"] = Case(lambda R: pk.r2q(R, check=False), np.zeros(3), 1.0, tie)
     cases["qqmul"] = Case(lambda x: pk.qqmul(x[:4], x[4:]), np.concatenate([q, p]), 1.0)
     cases["qconj"] = Case(pk.qconj, q, 1.0)
     cases["q2r"] = Case(pk.q2r, q, 1.0)
