@@ -211,7 +211,7 @@ def tr2angvec(
 
     Notes
     -----
-    Gradients (PyTorch, JAX): at the identity θ = |ω| and the axis are not
+    Gradients (PyTorch, JAX): at the identity ``θ = |ω|`` and the axis are not
     differentiable; both gradients are 0 there (finite). At θ = π the axis sign is
     arbitrary and the gradient is that of the returned axis's branch.
 
