@@ -297,14 +297,18 @@ class Batched:
     @classmethod
     def _wrap(cls: type[_B], a: FloatArray) -> _B:
         """Take ownership of the new array ``a`` (no validation, no copy)."""
-        try:
-            a.setflags(write=False)
-        except AttributeError:  # another library's array (no read-only flag there)
-            if not _PYTREES["done"]:
-                seen(a)
         obj = _new(cls)
-        obj._data = a
+        obj._hold(a)
         return obj
+
+    def _hold(self, a: Any) -> None:
+        """Hold the new array ``a`` as this object's data: read-only for NumPy; another
+        library's array (no read-only flag) registers the pytrees on first sight."""
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+        else:
+            seen(a)
+        self._data = a
 
     # -- the array and the batch ------------------------------------------------------
 

@@ -30,7 +30,6 @@ from ._pose import (
     own,
     owned_copy,
     real_scalar,
-    seen,
     stacked,
 )
 from ._rotations import NUMBERS, POINTS, Rotations
@@ -275,11 +274,7 @@ class Quaternion(Batched):
             data = self._unit.copy()
         else:
             data = quaternion_data(q, v, check, atol)[0]
-        if type(data) is np.ndarray:
-            data.setflags(write=False)
-        else:
-            seen(data)
-        self._data = data
+        self._hold(data)
 
     @classmethod
     def from_xyzw(cls, q: object) -> Quaternion:

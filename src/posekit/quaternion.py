@@ -29,7 +29,6 @@ from ._pose import (
     Batched,
     check_flag,
     scipy_rotation,
-    seen,
 )
 from ._quaternion import Quaternion, check_unit, foreign_unit, quaternion_data, real_number
 from ._rotations import (
@@ -148,11 +147,7 @@ class UnitQuaternion(Quaternion, Rotations):
     ) -> None:
         check = check_flag(check)
         data = self._unit.copy() if q is None and v is None else _unit_data(q, v, check, atol)
-        if type(data) is np.ndarray:
-            data.setflags(write=False)
-        else:
-            seen(data)
-        self._data = data
+        self._hold(data)
 
     @classmethod
     def _from_rotation(cls, R: FloatArray) -> UnitQuaternion:

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, own, seen, stacked
+from ._pose import Batched, check_flag, check_rotations, first_bad, own, stacked
 from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
@@ -169,11 +169,7 @@ class SE3(MatrixPose):
             data = r2t(_rotation_in(T, check, atol))
         else:
             data = matrix_data(stacked(T, SE3), "T", (4, 4), check, atol, check_transforms)
-        if type(data) is np.ndarray:
-            data.setflags(write=False)
-        else:
-            seen(data)
-        self._data = data
+        self._hold(data)
 
     # -- constructors ---------------------------------------------------------------------
 

@@ -36,7 +36,6 @@ from ._pose import (
     own,
     owned_copy,
     scipy_rotation,
-    seen,
     stacked,
 )
 from ._rotations import (
@@ -552,11 +551,7 @@ class SO3(MatrixPose):
             data = np.array(R.as_matrix(), dtype=np.float64)  # type: ignore[attr-defined]
         else:
             data = matrix_data(stacked(R, SO3), "R", (3, 3), check, atol)
-        if type(data) is _ND:
-            data.setflags(write=False)
-        else:
-            seen(data)
-        self._data = data
+        self._hold(data)
 
     # -- constructors and operations ------------------------------------------------------
 

@@ -38,7 +38,7 @@ from ._checks import (
     describe,
     raise_where,
 )
-from ._pose import Batched, own, owned_copy, real_scalar, seen
+from ._pose import Batched, own, owned_copy, real_scalar
 from .core._ops import eager_other, generic_in, tracing
 from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
 from .core.rotations import default_atol, skewa, vexa
@@ -179,11 +179,7 @@ class Twist3(Batched):
             )
         else:
             data = _twist_data(S)
-        if type(data) is np.ndarray:
-            data.setflags(write=False)
-        else:
-            seen(data)
-        self._data = data
+        self._hold(data)
 
     # -- screws ---------------------------------------------------------------------------
 

@@ -225,8 +225,6 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
         if xp is LAZY:
             return lazy(trmean, T, weights, axis)
         return _x_trmean(xp, T, weights, axis)
-    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
-        return _x_trmean(xp, T, weights, axis)
     R = as_rotation_part(T, "T")
     axes = _axes(axis, R.ndim - 2)
     _nonempty(R.shape[:-2], axes, "T", "pose")
