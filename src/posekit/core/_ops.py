@@ -278,7 +278,7 @@ def blockwise(
                         if xp is LAZY:
                             return lazy(wrapper, *args, **kwargs)
                         if xp is not None:
-                            return generic(xp, *args, **kwargs)
+                            return generic_blocks(generic, xp, args, kwargs, trails)
                         break
             x = args[ref] if len(args) > ref else None
             if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
@@ -321,6 +321,106 @@ def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs:
         for o, p in zip(outs, (res,) if single else res, strict=True):
             o[i : i + BLOCK] = p
     return outs[0] if single else tuple(outs)
+
+
+#: PyTorch batches on the CPU longer than twice this run in blocks of this many poses:
+#: each formula's temporaries then stay in cache, which makes PyTorch's elementwise
+#: kernels two to four times faster per entry, while the per-operation overhead of eager
+#: PyTorch (a few microseconds) stays small beside a block's work.
+TORCH_BLOCK = 32768
+
+
+def generic_blocks(
+    generic: Callable[..., Any],
+    xp: Any,
+    args: tuple[Any, ...],
+    kwargs: dict[str, Any],
+    trails: tuple[int | None, ...],
+) -> Any:
+    """``generic(xp, *args, **kwargs)``, for long flat PyTorch CPU batches in blocks of
+    :data:`TORCH_BLOCK` poses along the batch axis, concatenated (autograd follows the
+    blocks). As :func:`blockwise` does on NumPy: ``trails`` gives the trailing dimensions
+    of each positional argument; only arguments with one batch dimension of the same
+    length are split, others are passed whole; anything else, traced calls (``torch.compile``)
+    and other devices run unblocked, and an error raised in a block is raised again from the
+    whole input so that its message names the right batch index."""
+    ref = next(k for k, t in enumerate(trails) if t is not None)
+    x = args[ref] if len(args) > ref else None
+    if (
+        _library(x) != "torch"
+        or x.ndim != trails[ref] + 1  # type: ignore[union-attr, operator]
+        or len(x) <= 2 * TORCH_BLOCK  # type: ignore[arg-type]
+        or x.device.type != "cpu"  # type: ignore[union-attr]
+        or tracing(x)
+    ):
+        return generic(xp, *args, **kwargs)
+    n = len(x)  # type: ignore[arg-type]
+    split = []
+    for a, t in zip(args, trails, strict=False):
+        nd = getattr(a, "ndim", 0)
+        if t is None or _library(a) != "torch" or nd <= t:
+            split.append(False)
+        elif nd == t + 1 and len(a) == n:
+            split.append(True)
+        else:
+            return generic(xp, *args, **kwargs)
+    split += [False] * (len(args) - len(split))
+    torch = sys.modules["torch"]
+    recorded = torch.is_grad_enabled() and any(getattr(a, "requires_grad", False) for a in args)
+
+    def block(i: int) -> Any:
+        sliced = (a[i : i + TORCH_BLOCK] if s else a for a, s in zip(args, split, strict=True))
+        return generic(xp, *sliced, **kwargs)
+
+    try:
+        first = block(0)
+        if recorded or isinstance(first, tuple):
+            parts = [first, *(block(i) for i in range(TORCH_BLOCK, n, TORCH_BLOCK))]
+            if isinstance(first, tuple):
+                return tuple(_join(p, n, recorded) for p in zip(*parts, strict=True))
+            return _join(parts, n, recorded)
+        return _fill(first, block, n)
+    except (ValueError, TypeError):
+        return generic(xp, *args, **kwargs)
+
+
+#: While :func:`_fill` computes a block: ``[view, used]``, the block's rows of the whole
+#: output flattened to ``(block, entries)``, which :meth:`GenericOps.stack` writes into
+#: (once, when the shapes match) instead of making a new array that is then copied.
+_DEST: list[Any] = [None, False]
+
+
+def _fill(first: Any, block: Callable[[int], Any], n: int) -> Any:
+    out = first.new_empty((n, *first.shape[1:]))
+    out[:TORCH_BLOCK] = first
+    flat = out.reshape(n, -1)
+    for i in range(TORCH_BLOCK, n, TORCH_BLOCK):
+        rows = flat[i : i + TORCH_BLOCK]
+        _DEST[:] = [rows, False]
+        try:
+            p = block(i)
+        finally:
+            used = _DEST[1]
+            _DEST[:] = [None, False]
+        if p.data_ptr() != rows.data_ptr() or not p.is_contiguous():
+            # written elsewhere; a result that is a view of what was written here is copied
+            # out first, so that the two never overlap
+            out[i : i + len(p)] = p.clone() if used else p
+    return out
+
+
+def _join(parts: Sequence[Any], n: int, recorded: bool) -> Any:
+    """Blocks of a result joined along the batch axis: copied into one new tensor (as
+    fast again as ``torch.cat``), or concatenated when autograd records them."""
+    if recorded:
+        return sys.modules["torch"].cat(parts)
+    first = parts[0]
+    out = first.new_empty((n, *first.shape[1:]))
+    i = 0
+    for p in parts:
+        out[i : i + len(p)] = p
+        i += len(p)
+    return out
 
 
 # -- other array libraries -------------------------------------------------------------
@@ -415,6 +515,10 @@ def tracing(x: object) -> bool:
     return torch is not None and bool(torch.compiler.is_compiling())
 
 
+#: PyTorch constants by (value, dtype, device): see :meth:`GenericOps.const`.
+_TORCH_CONSTS: dict[tuple[Any, Any, Any], Any] = {}
+
+
 class GenericOps:
     """Operations on the arrays of one array-API namespace, one dtype and one device.
 
@@ -425,15 +529,24 @@ class GenericOps:
 
     def __init__(self, xp: Any, dtype: Any, device: Any, traced: bool) -> None:
         self.xp, self.dtype, self.device, self.traced = xp, dtype, device, traced
+        self.torch = not traced and xp.__name__.endswith("torch")
         self.bad: Any = None
         self.sqrt, self.cos, self.sin, self.atan2 = xp.sqrt, xp.cos, xp.sin, xp.atan2
         self.abs, self.maximum, self.hypot = xp.abs, xp.maximum, xp.hypot
 
     def const(self, v: Any) -> Any:
-        """``v`` as an array of this dtype and device (arrays pass through)."""
-        if isinstance(v, (int, float)):
-            return self.xp.asarray(v, dtype=self.dtype, device=self.device)
-        return v
+        """``v`` as an array of this dtype and device (arrays pass through). PyTorch's
+        0-d constants are made once per value, dtype and device (each costs a few
+        microseconds to make, and the formulas use a handful of values over and over)."""
+        if not isinstance(v, (int, float)):
+            return v
+        if self.torch:
+            key = (v, self.dtype, self.device)
+            c = _TORCH_CONSTS.get(key)
+            if c is None:
+                c = _TORCH_CONSTS[key] = self.xp.asarray(v, dtype=self.dtype, device=self.device)
+            return c
+        return self.xp.asarray(v, dtype=self.dtype, device=self.device)
 
     def where(self, cond: Any, a: Any, b: Any) -> Any:
         return self.xp.where(cond, self.const(a), self.const(b))
@@ -485,6 +598,15 @@ class GenericOps:
             else xp.broadcast_to(e, shape)
             for e in entries
         ]
+        rows = _DEST[0]
+        if (
+            rows is not None
+            and axis == -1
+            and tuple(rows.shape) == (*shape, len(full))
+            and rows.dtype == self.dtype
+        ):
+            _DEST[:] = [None, True]
+            return sys.modules["torch"].stack(full, dim=-1, out=rows)
         return xp.stack(full, axis=axis)
 
     def assemble(self, entries: Sequence[Any], n: int) -> Any:
@@ -513,6 +635,37 @@ class GenericOps:
                 first = [int(i[0]) for i in xp.nonzero(bad)]
                 idx = f" (at batch index {tuple(first)})"
             raise ValueError(message + idx)
+
+    def refuse_zero(self, n2: Any, message: str) -> Any:
+        """:meth:`refuse` where ``n2`` (a squared norm) is 0, and ``n2`` back, with 1 in
+        the refused entries under tracing so that nothing divides by zero (eagerly a
+        refusal has raised: nothing to replace, and no ``where`` to pay for)."""
+        bad = n2 == 0.0
+        self.refuse(bad, message)
+        if self.traced or tracing(bad):
+            return self.where(bad, 1.0, n2)
+        return n2
+
+    def nonfinite(self, a: Any, k: int) -> Any:
+        """Where a pose of ``a`` (``k`` trailing dimensions) holds NaN or infinity:
+        ``x * 0`` is NaN exactly for those, and a sum keeps the NaN (two passes over the
+        data, where ``isfinite`` and ``all`` make five)."""
+        with np.errstate(invalid="ignore"):  # NumPy-backed namespaces (array-api-strict)
+            z = self.stop(a) * 0.0
+        return self.xp.isnan(self.xp.sum(z, axis=tuple(range(-k, 0))) if k else z)
+
+    def refuse_nonfinite(self, a: Any, k: int, name: str) -> None:
+        """:meth:`refuse` of the poses of ``a`` with NaN or infinity. Eagerly, one sum of
+        the whole array answers first, and the poses are located only when it is NaN."""
+        message = f"{name}: expected finite numbers, got NaN or infinity"
+        if self.traced or tracing(a):
+            self.refuse(self.nonfinite(a, k), message)
+            return
+        with np.errstate(invalid="ignore"):
+            z = self.xp.isnan(self.xp.sum(self.stop(a) * 0.0))
+        # under jax.jit, arithmetic on a concrete array closed over is traced all the same
+        if tracing(z) or bool(z):
+            self.refuse(self.nonfinite(a, k), message)
 
     def merge(self, other: GenericOps) -> None:
         """Take over the traced refusals of the ops of another argument."""
@@ -559,12 +712,36 @@ def generic_in(
     if a.ndim < k or tuple(a.shape[a.ndim - k :]) != trailing:
         expected = "(..., " + ", ".join(str(n) for n in trailing) + ")"
         raise ValueError(f"{name}: expected shape {expected}, got shape {tuple(a.shape)}")
-    ops = GenericOps(xp, a.dtype, device_of(a), tracing(a))
+    traced = tracing(a)
+    if k >= PLANAR_K and not traced and _library(a) == "torch":
+        a = planar(a, k)
+    ops = GenericOps(xp, a.dtype, device_of(a), traced)
     if finite:
-        axes = tuple(range(a.ndim - k, a.ndim))
-        bad = ~xp.all(xp.isfinite(a), axis=axes) if k else ~xp.isfinite(a)
-        ops.refuse(bad, f"{name}: expected finite numbers, got NaN or infinity")
+        ops.refuse_nonfinite(a, k, name)
     return a, ops
+
+
+#: Batches of at least this many poses are laid out component-first (:func:`planar`).
+PLANAR_MIN = 512
+PLANAR_K = 2
+
+
+def planar(a: Any, k: int) -> Any:
+    """A torch tensor ``a`` with its ``k`` trailing (pose) dimensions laid out outermost in
+    memory, same shape and values: each entry ``a[..., i, j]`` is then a contiguous array
+    of the batch shape, and PyTorch's elementwise kernels on entries run at full speed
+    (about nine times faster than on the strided views of a row-major batch). One copy,
+    skipped for small batches and for a layout that is planar already."""
+    nd = a.ndim
+    batch = nd - k
+    if batch == 0 or math.prod(a.shape[:batch]) < PLANAR_MIN:
+        return a
+    perm = (*range(batch, nd), *range(batch))
+    moved = a.permute(perm)
+    if moved.is_contiguous():
+        return a
+    back = sorted(range(nd), key=perm.__getitem__)
+    return moved.contiguous().permute(back)
 
 
 def cols(a: Any, n: int) -> list[Any]:

@@ -700,8 +700,7 @@ def _x_screw2tw(xp: Any, a: object, q: object = (0.0, 0.0, 0.0), pitch: object =
     av, ops = generic_in(a, xp, "a", (3,))
     c = cols(av, 3)
     n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
-    ops.refuse(n2 == 0.0, "a: expected a non-zero direction, got a zero vector")
-    n = ops.sqrt(ops.where(n2 == 0.0, 1.0, n2))
+    n = ops.sqrt(ops.refuse_zero(n2, "a: expected a non-zero direction, got a zero vector"))
     w = [e / n for e in c]
     p = [ops.const(float(e)) for e in q] if isinstance(q, (tuple, list)) else None
     if p is None:

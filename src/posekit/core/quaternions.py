@@ -103,8 +103,7 @@ def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, Generi
     a, ops = generic_in(q, xp, name, (4,))
     c = cols(a, 4)
     n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
-    ops.refuse(n2 == 0.0, _ZERO_Q.replace("q:", f"{name}:", 1))
-    return c, ops.where(n2 == 0.0, 1.0, n2), ops
+    return c, ops.refuse_zero(n2, _ZERO_Q.replace("q:", f"{name}:", 1)), ops
 
 
 def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
@@ -295,11 +294,21 @@ def shepperd_select(r: Any, ops: GenericOps) -> list[Any]:
     c2 = d2 >= d3
     k = [_k_column(i, r) for i in range(4)]
     where = ops.where
-    q = [where(c0, k[0][j], where(c1, k[1][j], where(c2, k[2][j], k[3][j]))) for j in range(4)]
-    f = where(q[0] >= 0.0, 1.0, -1.0) / ops.sqrt(
-        q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
-    )
-    return [e * f for e in q]
+    if ops.torch:  # eager PyTorch: entry by entry (its stacks of strided entries are slow)
+        q = [where(c0, k[0][j], where(c1, k[1][j], where(c2, k[2][j], k[3][j]))) for j in range(4)]
+        f = where(q[0] >= 0.0, 1.0, -1.0) / ops.sqrt(
+            q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
+        )
+        return [e * f for e in q]
+    # compiled (XLA): the four columns as arrays (..., 4), picked whole and normalised
+    # once; entry by entry, the compiler recomputes the selection for each output entry
+    xp = ops.xp
+    c = [xp.expand_dims(x, axis=-1) for x in (c0, c1, c2)]
+    kk = [ops.stack(col) for col in k]
+    qq = where(c[0], kk[0], where(c[1], kk[1], where(c[2], kk[2], kk[3])))
+    f = where(qq[..., 0] >= 0.0, 1.0, -1.0) / ops.sqrt(xp.sum(qq * qq, axis=-1))
+    qq = qq * xp.expand_dims(f, axis=-1)
+    return [qq[..., j] for j in range(4)]
 
 
 def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:

@@ -36,6 +36,7 @@ from ._ops import (
     lazy,
     other,
     stack_last,
+    tracing,
 )
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
@@ -504,16 +505,18 @@ def generic_rotation_in(
     shape = tuple(R.shape)  # type: ignore[attr-defined]
     if len(shape) < 2 or shape[-2:] not in ((3, 3), (4, 4)):
         raise ValueError(f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
-    a, ops = generic_in(R, xp, name, shape[-2:])
+    # a 3x3 matrix with NaN or infinity fails the rotation test: the finiteness test is
+    # then made only to say which of the two refused it
+    a, ops = generic_in(R, xp, name, shape[-2:], finite=not checked or shape[-1] == 4)
     tol = generic_tol(ops, atol)
     e = [a[..., i, j] for i in range(3) for j in range(3)]
     if checked:
         err, det = _gram_det(e, ops.maximum, ops.abs)
+        bad = ~((err <= tol) & (det > 0.0))
+        if shape[-1] == 3 and not (ops.traced or tracing(bad)) and bool(xp.any(bad)):
+            ops.refuse_nonfinite(a, 2, name)
         what = "a rotation matrix" if shape[-1] == 3 else "a rigid transform with a rotation part"
-        ops.refuse(
-            ~((err <= tol) & (det > 0.0)),
-            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)",
-        )
+        ops.refuse(bad, f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)")
     return e, ops, a
 
 

@@ -53,8 +53,7 @@ def _oa(o: object, a: object, hom: bool) -> FloatArray:
 
 def _x_unit(ops: GenericOps, c: list[Any], name: str) -> list[Any]:
     n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
-    ops.refuse(n2 == 0.0, f"{name}: expected a non-zero vector, got a zero vector")
-    n = ops.sqrt(ops.where(n2 == 0.0, 1.0, n2))
+    n = ops.sqrt(ops.refuse_zero(n2, f"{name}: expected a non-zero vector, got a zero vector"))
     return [e / n for e in c]
 
 
