@@ -104,6 +104,37 @@ def is_dask(x: object) -> bool:
     return t.__name__ == "Array" and t.__module__.split(".")[0] == "dask"
 
 
+class ForeignArray(TypeError):
+    """An array of another library (torch, JAX, CuPy, array-API, Dask) met by an input
+    adapter of the NumPy path, which never converts one.
+
+    The NumPy path of a core function runs first and stops here, in the adapter's slow
+    branch, so that NumPy arrays and numbers pay no type test per argument; the wrapper
+    of the function (:func:`posekit.core._ops.blockwise`) catches it and sends the call
+    to that library's path. Where no wrapper catches it (a function without such a path)
+    it is the ``TypeError`` its message says.
+    """
+
+
+def _refuse_foreign(x: object, name: str) -> None:
+    """Raise :class:`ForeignArray` if ``x`` (not an ndarray, list, tuple or number) is an
+    array of another library (the test of :func:`posekit.core._ops.foreign`)."""
+    if is_dask(x):
+        raise ForeignArray(
+            f"{name}: this function does not take a dask array (NumPy would compute it "
+            f"whole, eagerly); compute it first: {name}.compute()"
+        )
+    top = type(x).__module__.partition(".")[0]
+    if isinstance(x, np.generic) or not (
+        hasattr(x, "__array_namespace__") or top in ("torch", "cupy")
+    ):
+        return
+    raise ForeignArray(
+        f"{name}: expected a NumPy array or array_like, got {describe(x)} from {top}, "
+        "which this function does not take; convert it to NumPy first"
+    )
+
+
 def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
 
@@ -111,8 +142,9 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     ------
     TypeError
         If ``x`` is not made of real numbers (strings, objects, complex, booleans), is
-        an ndarray subclass whose values are not its plain data, or is a dask array
-        (the functions that take them lazily never get here).
+        an ndarray subclass whose values are not its plain data, or is an array of
+        another library (:class:`ForeignArray`, which the core functions' wrappers catch
+        to take that library's path; a dask array where no lazy path exists).
     ValueError
         If an element is NaN or infinite, or ``x`` is a masked array with masked entries
         (NumPy would read through the mask).
@@ -122,11 +154,8 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     elif isinstance(x, np.ndarray):
         a = _plain_data(x, name)
     else:
-        if type(x) not in _SEQUENCES and is_dask(x):
-            raise TypeError(
-                f"{name}: this function does not take a dask array (NumPy would compute it "
-                f"whole, eagerly); compute it first: {name}.compute()"
-            )
+        if type(x) not in _SEQUENCES:
+            _refuse_foreign(x, name)
         try:
             a = np.asarray(x)
         except (ValueError, TypeError) as exc:

@@ -5,6 +5,7 @@ puts NaN); mixing libraries; a gradient smoke test."""
 
 from __future__ import annotations
 
+import inspect
 import subprocess
 import sys
 from typing import Any
@@ -338,6 +339,119 @@ def test_mixing_libraries_is_a_type_error() -> None:
         pk.qqmul(q, torch.asarray(q))
     # Python numbers and sequences beside an array take its library
     assert isinstance(pk.qqmul([1.0, 0.0, 0.0, 0.0], torch.asarray(q)), torch.Tensor)
+
+
+def _keywords(f: Any, args: tuple[Any, ...], first: int) -> tuple[tuple[Any, ...], dict[str, Any]]:
+    """``args`` from position ``first`` on as keyword arguments of ``f``."""
+    names = list(inspect.signature(f).parameters)
+    return args[:first], dict(zip(names[first:], args[first:], strict=False))
+
+
+#: cases whose arguments can go by keyword (no ``*angles``), with the first position that
+#: can: 0 (all by keyword) and, with two or more arguments, 1 (the first positional)
+_KEYWORD_CASES = [
+    (case, first)
+    for case, (f, args, _) in {**CASES, **TUPLES}.items()
+    if not any(p.kind is p.VAR_POSITIONAL for p in inspect.signature(f).parameters.values())
+    for first in range(min(2, len(args)))
+]
+
+
+@pytest.mark.parametrize(("case", "first"), _KEYWORD_CASES)
+def test_arrays_by_keyword_keep_their_library(xp: Any, case: str, first: int) -> None:
+    """Arrays passed as keyword arguments take their library's path too (not a silent
+    conversion to NumPy): the same values, in the input's kind of array."""
+    f, args, kw = {**CASES, **TUPLES}[case]
+    ref = f(*(_np(a, xp) for a in args), **kw)
+    pos, named = _keywords(f, tuple(_xp(a, xp) for a in args), first)
+    got = xp.call(f, *pos, **named, **kw)
+    for g, r in zip(*((got, ref) if case in TUPLES else ((got,), (ref,))), strict=True):
+        np.testing.assert_allclose(xp.numpy(g), r, **_tol(xp))
+
+
+def test_mixing_libraries_by_keyword_is_a_type_error() -> None:
+    torch = pytest.importorskip("torch")
+    pytest.importorskip("array_api_compat")
+    v, t = np.array([0.0, 0.0, 1.0]), torch.asarray([0.0, 0.0, 1.0])
+    for call in (
+        lambda: pk.angvec2r(theta=torch.asarray(0.3), v=v),
+        lambda: pk.angvec2r(np.array(0.3), v=t),
+        lambda: pk.qqmul(q1=np.array([1.0, 0, 0, 0]), q2=torch.asarray([1.0, 0, 0, 0])),
+    ):
+        with pytest.raises(TypeError, match="mix of numpy and torch"):
+            call()
+
+
+def test_an_adapter_never_converts_another_librarys_array() -> None:
+    """Where no wrapper takes the call elsewhere, an array of another library given to the
+    NumPy path is a TypeError naming the argument, not an np.asarray copy."""
+    torch = pytest.importorskip("torch")
+    xps = pytest.importorskip("array_api_strict")
+    from posekit._checks import as_real, as_shaped
+
+    for a in (torch.asarray([1.0, 2.0, 3.0]), xps.asarray([1.0, 2.0, 3.0])):
+        with pytest.raises(TypeError, match=r"v: expected a NumPy array or array_like, got"):
+            as_real(a, "v")
+        with pytest.raises(TypeError, match=r"v: expected a NumPy array or array_like, got"):
+            as_shaped(a, "v", (3,))
+
+
+class _Subclass(np.ndarray):
+    """An ndarray subclass that keeps NumPy's hooks: read as its data."""
+
+
+_NUMPY_SINGLE = {
+    "single-eul2r": lambda: pk.eul2r(0.1, 0.2, 0.3),
+    "single-rpy2r": lambda: pk.rpy2r(np.array([0.1, 0.2, 0.3])),
+    "single-homtrans": lambda: pk.homtrans(pk.transl(1, 2, 3), [1.0, 2.0, 3.0]),
+    "single-trinv": lambda: pk.trinv(pk.transl(1, 2, 3)),
+    "single-rotx": lambda: pk.rotx(np.float32(0.3)),
+    "single-transl": lambda: pk.transl(1, 2, 3),
+    "single-r2q": lambda: pk.r2q(np.eye(3).tolist()),
+    "single-q2r": lambda: pk.q2r((1, 0, 0, 0)),
+    "single-qqmul": lambda: pk.qqmul(np.array([1.0, 0, 0, 0]), [1, 0, 0, 0]),
+    "single-tr2eul": lambda: pk.tr2eul(np.eye(3, dtype=np.float32)),
+    "single-tr2rpy": lambda: pk.tr2rpy(np.eye(3).view(_Subclass)),
+    "single-trexp": lambda: pk.trexp([0.1, 0.2, 0.3, 0.4, 0.5, 0.6]),
+    "single-trlog": lambda: pk.trlog(pk.transl(1, 2, 3)),
+    "single-angvec2r": lambda: pk.angvec2r(np.float64(0.3), np.array([0.0, 0.0, 2.0])),
+    "single-angvec2r-kw": lambda: pk.angvec2r(theta=0.3, v=[0.0, 0.0, 2.0]),
+    "single-tr2angvec": lambda: pk.tr2angvec(np.eye(4)),
+    "single-eul2r-0d": lambda: pk.eul2r(np.array(0.1), np.float32(0.2), 3),
+}
+
+
+@pytest.mark.parametrize("case", [*CASES, *TUPLES, *_NUMPY_SINGLE])
+def test_numpy_path_never_asks_for_another_library(
+    case: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """NumPy arrays, NumPy scalars, ndarray subclasses, numbers and sequences never reach
+    the dispatch to other libraries (:func:`posekit.core._ops.foreign`)."""
+    import posekit.core._ops as ops
+
+    expected = {}
+    for key, call in _numpy_calls(case):
+        expected[key] = call()
+
+    def refuse(args: Any) -> Any:
+        raise AssertionError(f"foreign() called on the NumPy path: {[type(a) for a in args]}")
+
+    monkeypatch.setattr(ops, "foreign", refuse)
+    for key, call in _numpy_calls(case):
+        got = call()
+        for g, r in zip(
+            *((got, expected[key]) if isinstance(got, tuple) else ((got,), (expected[key],))),
+            strict=True,
+        ):
+            np.testing.assert_array_equal(g, r)
+
+
+def _numpy_calls(case: str) -> list[tuple[str, Any]]:
+    if case in _NUMPY_SINGLE:
+        return [("single", _NUMPY_SINGLE[case])]
+    f, args, kw = {**CASES, **TUPLES}[case]
+    lists = tuple(a if isinstance(a, str) else a.tolist() for a in args)
+    return [("arrays", lambda: f(*args, **kw)), ("lists", lambda: f(*lists, **kw))]
 
 
 def test_no_backend_imported_by_numpy_use() -> None:

@@ -17,7 +17,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from .._checks import FloatArray, as_real, fast_floats, raise_where
+from .._checks import FloatArray, ForeignArray, as_real, fast_floats, raise_where
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -261,8 +261,10 @@ def blockwise(
     in a block is raised again from the whole input, so its message names the right batch
     index. The loop runs over blocks, never over poses.
 
-    With ``generic``, calls with non-NumPy arrays go to ``generic(xp, *args, **kwargs)``
-    first, as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path).
+    With ``generic``, calls with non-NumPy arrays go to ``generic(xp, *args, **kwargs)``,
+    as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path): the
+    NumPy path runs first and an input adapter stops it with
+    :class:`~posekit._checks.ForeignArray`, so NumPy calls pay no type test.
     """
 
     def decorate(f: _F) -> _F:
@@ -271,38 +273,57 @@ def blockwise(
 
         @functools.wraps(f)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            if generic is not None:  # as dispatch(generic), without a second wrapper
-                for a in args:
-                    if type(a) not in _NATIVE:
-                        xp = foreign(args)
-                        if xp is LAZY:
-                            return lazy(wrapper, *args, **kwargs)
-                        if xp is not None:
-                            return generic(xp, *args, **kwargs)
-                        break
-            x = args[ref] if len(args) > ref else None
-            if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
-                return f(*args, **kwargs)
-            n = len(x)
-            split = []
-            for a, t in zip(args, trails, strict=False):
-                if t is None:
-                    split.append(False)
-                elif type(a) is np.ndarray and a.ndim == t + 1 and len(a) == n:
-                    split.append(True)
-                elif type(a) is np.ndarray and a.ndim > t:
-                    return f(*args, **kwargs)
-                else:
-                    split.append(False)
-            split += [False] * (len(args) - len(split))
             try:
-                return _by_blocks(f, args, split, n, kwargs)
-            except (ValueError, TypeError):
-                return f(*args, **kwargs)
+                x = args[ref] if len(args) > ref else None
+                if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
+                    return f(*args, **kwargs)
+                return _blocked(f, trails, args, kwargs, len(x))
+            except ForeignArray as exc:
+                if generic is None:
+                    raise
+                return _elsewhere(exc, wrapper, generic, args, kwargs)
 
         return wrapper  # type: ignore[return-value]
 
     return decorate
+
+
+def _blocked(
+    f: Any, trails: tuple[int | None, ...], args: tuple[Any, ...], kwargs: Any, n: int
+) -> Any:
+    """``f(*args, **kwargs)`` for a flat batch of ``n`` > 2 BLOCK poses, by blocks."""
+    split = []
+    for a, t in zip(args, trails, strict=False):
+        if t is None:
+            split.append(False)
+        elif type(a) is np.ndarray and a.ndim == t + 1 and len(a) == n:
+            split.append(True)
+        elif type(a) is np.ndarray and a.ndim > t:
+            return f(*args, **kwargs)
+        else:
+            split.append(False)
+    split += [False] * (len(args) - len(split))
+    try:
+        return _by_blocks(f, args, split, n, kwargs)
+    except ForeignArray:
+        raise
+    except (ValueError, TypeError):
+        return f(*args, **kwargs)
+
+
+def _elsewhere(
+    exc: ForeignArray, wrapper: Any, generic: Callable[..., Any], args: Any, kwargs: Any
+) -> Any:
+    """A call whose NumPy path met an array of another library (:class:`ForeignArray`,
+    raised by an input adapter): ``generic(xp, ...)`` with that library's namespace, or
+    :func:`lazy` for Dask; a mix of libraries (keyword arguments included) is the
+    ``TypeError`` of :func:`foreign`."""
+    xp = foreign((*args, *kwargs.values()))
+    if xp is LAZY:
+        return lazy(wrapper, *args, **kwargs)
+    if xp is None:
+        raise exc
+    return generic(xp, *args, **kwargs)
 
 
 def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs: Any) -> Any:
@@ -598,22 +619,19 @@ def eager_foreign(args: Sequence[Any]) -> Any:
 def dispatch(generic: Callable[..., Any]) -> Callable[[_F], _F]:
     """Send calls with non-NumPy arrays to ``generic(xp, *args, **kwargs)``.
 
-    The one place where a call leaves the NumPy path: NumPy arrays, numbers and
-    sequences cost one type test per positional argument. Dask arrays go to :func:`lazy`.
+    The NumPy path runs first, at no cost: an input adapter that meets an array of
+    another library raises :class:`~posekit._checks.ForeignArray` (before converting
+    anything), and the call goes to ``generic`` with that library's namespace, keyword
+    arguments included. Dask arrays go to :func:`lazy`.
     """
 
     def decorate(f: _F) -> _F:
         @functools.wraps(f)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            for a in args:
-                if type(a) not in _NATIVE:
-                    xp = foreign(args)
-                    if xp is LAZY:
-                        return lazy(wrapper, *args, **kwargs)
-                    if xp is not None:
-                        return generic(xp, *args, **kwargs)
-                    break
-            return f(*args, **kwargs)
+            try:
+                return f(*args, **kwargs)
+            except ForeignArray as exc:
+                return _elsewhere(exc, wrapper, generic, args, kwargs)
 
         return wrapper  # type: ignore[return-value]
 

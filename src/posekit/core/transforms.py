@@ -399,12 +399,6 @@ def homtrans(T: object, points: object) -> FloatArray:
     >>> pk.homtrans(pk.transl(1, 0, 0) @ pk.trotz(90, unit="deg"), [1, 0, 0]).round(12)
     array([1., 1., 0.])
     """
-    if (type(T) is not np.ndarray or type(points) is not np.ndarray) and (
-        xp := other(T, points)
-    ) is not None:
-        if xp is LAZY:
-            return lazy(homtrans, T, points)
-        return _x_homtrans(xp, T, points)
     if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
         p1 = single_vector(points, 3)
         if p1 is not None:
@@ -418,6 +412,13 @@ def homtrans(T: object, points: object) -> FloatArray:
                         e[8] * x + e[9] * y + e[10] * z + e[11],
                     )
                 )
+    # after the fast path, which takes only a NumPy T and NumPy or Python points
+    if (type(T) is not np.ndarray or type(points) is not np.ndarray) and (
+        xp := other(T, points)
+    ) is not None:
+        if xp is LAZY:
+            return lazy(homtrans, T, points)
+        return _x_homtrans(xp, T, points)
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         r, t = a[..., :3, :3], a[..., :3, 3]
