@@ -135,8 +135,14 @@ def _refuse_foreign(x: object, name: str) -> None:
     )
 
 
-def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
+def as_real(
+    x: object, name: str, finite: bool = True, *, convert_foreign: bool = False
+) -> FloatArray:
     """Convert ``x`` to a real floating array, finite unless ``finite`` is False.
+
+    ``convert_foreign`` is for functions that only display their input (printing,
+    plotting): an array of another library is read through ``np.asarray`` where NumPy
+    can read it, instead of raising :class:`ForeignArray`.
 
     Raises
     ------
@@ -154,7 +160,7 @@ def as_real(x: object, name: str, finite: bool = True) -> FloatArray:
     elif isinstance(x, np.ndarray):
         a = _plain_data(x, name)
     else:
-        if type(x) not in _SEQUENCES:
+        if type(x) not in _SEQUENCES and not (convert_foreign and not is_dask(x)):
             _refuse_foreign(x, name)
         try:
             a = np.asarray(x)

@@ -99,7 +99,7 @@ class FrameArtists:
 
 def _poses(T: object, name: str = "T") -> FloatArray:
     """Poses from an array or an object with an ``.A`` array, as ``(N, 4, 4)``."""
-    a = as_real(T if isinstance(T, np.ndarray) else getattr(T, "A", T), name)
+    a = as_real(T if isinstance(T, np.ndarray) else getattr(T, "A", T), name, convert_foreign=True)
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         a = r2t(a)
     elif a.ndim < 2 or a.shape[-2:] != (4, 4):

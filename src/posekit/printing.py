@@ -173,7 +173,7 @@ def trprint(
     orient = choice(orient, "orient", ORIENTS)
     unit_factor(unit)
     fmt = _check_fmt(fmt)
-    a = as_real(T, "T")
+    a = as_real(T, "T", convert_foreign=True)
     if a.ndim < 2 or a.shape[-2:] not in ((3, 3), (4, 4)):
         raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")
     tol = default_atol(a, atol)

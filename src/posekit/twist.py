@@ -214,7 +214,8 @@ class Twist3(Batched):
         >>> tw.exp(2.0).isclose(SE3.Trans(0, 0, 1) * SE3.Rz(2.0))
         True
         """
-        as_real(pitch, "pitch")  # finite here: a prismatic twist is UnitPrismatic
+        # finite here: a prismatic twist is UnitPrismatic (a check only: any library)
+        as_real(pitch, "pitch", convert_foreign=True)
         return cls._wrap(screw2tw(a, q, pitch))
 
     @classmethod

@@ -396,6 +396,21 @@ def test_an_adapter_never_converts_another_librarys_array() -> None:
             as_shaped(a, "v", (3,))
 
 
+def test_readers_that_only_check_or_display_still_read_other_libraries() -> None:
+    """Printing, plotting and the finite-pitch check of UnitRevolute read a CPU tensor
+    (they return no array of it), as before the NumPy path ran first."""
+    torch = pytest.importorskip("torch")
+    pytest.importorskip("array_api_compat")
+    T = pk.transl(1.0, 2.0, 3.0) @ pk.trotx(0.3)
+    assert pk.trprint(torch.asarray(T), file=None) == pk.trprint(T, file=None)
+    a, q = torch.asarray([0.0, 0.0, 1.0]), torch.asarray([1.0, 0.0, 0.0])
+    tw = pk.Twist3.UnitRevolute(a, q, pitch=torch.asarray(0.5))
+    assert isinstance(tw.S, torch.Tensor)
+    np.testing.assert_array_equal(tw.S.numpy(), pk.Twist3.UnitRevolute(a.numpy(), q.numpy(), 0.5).S)
+    with pytest.raises(ValueError, match="pitch: expected finite numbers"):
+        pk.Twist3.UnitRevolute(a, q, pitch=torch.asarray(np.nan))
+
+
 class _Subclass(np.ndarray):
     """An ndarray subclass that keeps NumPy's hooks: read as its data."""
 
