@@ -537,3 +537,58 @@ def test_a_missing_array_api_compat_is_named_with_the_install_command() -> None:
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
     assert "posekit needs array-api-compat for torch arrays" in out.stdout
     assert "posekit[torch]" in out.stdout
+
+
+def _extreme_quats(xp: Any) -> np.ndarray:
+    """Quaternions whose |q|² overflows or underflows, beside ordinary ones (float64
+    backends; float32's range is covered by the scale of its own extremes)."""
+    big, tiny = (1e200, 1e-170) if xp.np_dtype == np.float64 else (1e30, 1e-25)
+    return np.array(
+        [[big, 2 * big, 0.0, 3 * big], [tiny, 0.0, 2 * tiny, 0.0], [0.5, 0.5, 0.5, 0.5]]
+    )
+
+
+@pytest.mark.parametrize("f", [pk.q2r, pk.qunit, pk.qinv, pk.q2tr])
+def test_quaternions_beyond_the_squared_range(xp: Any, f: Any) -> None:
+    """|q|² overflowing or underflowing is rescaled, as on NumPy: not a rotation of I
+    (2/inf = 0), nor a refusal as zero."""
+    q = _extreme_quats(xp)
+    want = f(q.astype(xp.np_dtype))
+    got = xp.numpy(xp.call(f, xp.asarray(q)))
+    np.testing.assert_allclose(got, want, rtol=4 * np.finfo(xp.np_dtype).eps, atol=0)
+
+
+def test_qvmul_beyond_the_squared_range(xp: Any) -> None:
+    q = _extreme_quats(xp)
+    v = np.ones((3, 3))
+    want = pk.qvmul(q.astype(xp.np_dtype), v.astype(xp.np_dtype))
+    got = xp.numpy(xp.call(pk.qvmul, xp.asarray(q), xp.asarray(v)))
+    np.testing.assert_allclose(got, want, rtol=0, atol=8 * np.finfo(xp.np_dtype).eps)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("f", [pk.trexp, pk.q2r, pk.r2q, pk.qqmul])
+def test_nonfinite_refused_everywhere(xp: Any, f: Any, bad: float) -> None:
+    """NaN and infinity in any entry: 'expected finite numbers' with the batch index
+    (eagerly), NaN in that pose only (under jit), whichever test finds it first."""
+    x = {pk.trexp: _quats(5)[:, :3], pk.q2r: _quats(5), pk.qqmul: _quats(5)}.get(f)
+    x = _rotations(5) if x is None else x.copy()
+    x.reshape(5, -1)[3, 1] = bad
+    args = (x, _quats(5)) if f is pk.qqmul else (x,)
+    if xp.jit:
+        out = xp.numpy(xp.call(f, *(xp.asarray(a) for a in args)))
+        assert np.isnan(out[3]).all()
+        assert np.isfinite(np.delete(out, 3, axis=0)).all()
+    else:
+        with pytest.raises(ValueError, match=r"expected finite numbers.*index \(3,"):
+            f(*(xp.asarray(a) for a in args))
+
+
+def test_trexp_overflowing_norm_is_refused(xp: Any) -> None:
+    w = np.zeros((4, 3))
+    w[1, 0] = 1e200 if xp.np_dtype == np.float64 else 1e30
+    if xp.jit:
+        assert np.isnan(xp.numpy(xp.call(pk.trexp, xp.asarray(w)))[1]).all()
+    elif xp.name != "numpy":  # NumPy rescales (its own test); the others refuse
+        with pytest.raises(ValueError, match=r"x: expected a rotation vector whose norm"):
+            pk.trexp(xp.asarray(w))

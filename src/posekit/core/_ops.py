@@ -674,6 +674,62 @@ class GenericOps:
             return self.where(bad, 1.0, n2)
         return n2
 
+    def checked_norm2(
+        self, n2: Any, a: Any, k: int, name: str, zero: str | None = None, huge: str | None = None
+    ) -> Any:
+        """The squared norms ``n2`` of the poses of ``a`` (``k`` trailing dimensions, read
+        with ``finite=False``), with the value checks of ``a`` made on them: NaN or
+        infinity in ``a``, and with the messages given, a zero norm (``zero``; then 1 is
+        put there under tracing, as :meth:`refuse_zero`) or one that overflows (``huge``).
+
+        Eagerly one reduction answers all of them (``n2 + 0 n2`` is NaN exactly where
+        ``a`` has NaN or infinity or ``n2`` overflows, and its minimum is NaN, 0 or
+        positive), and the tests that name the poses run only when it fails.
+        """
+        traced = self.traced or tracing(n2)
+        if not traced:
+            xp = self.xp
+            with np.errstate(invalid="ignore"):
+                m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
+            if bool(m > 0.0) or (zero is None and bool(m == 0.0)):
+                return n2
+        self.refuse_nonfinite(a, k, name)
+        if zero is not None:
+            n2 = self.refuse_zero(n2, zero)
+        if huge is not None:
+            self.refuse(n2 == math.inf, huge)
+        return n2
+
+    def scale_free(
+        self, c: list[Any], n2: Any, a: Any, k: int, name: str, zero: str
+    ) -> tuple[list[Any], Any]:
+        """For a formula that does not depend on the norm of the vector ``c`` (the entries
+        of the poses of ``a``, ``k`` trailing dimensions; ``n2 = |c|²``): ``c`` and
+        ``n2`` rescaled by ``max |cᵢ|`` where ``n2`` would overflow or is not a normal
+        number (as :func:`scaled` does on NumPy), zero vectors refused with ``zero``,
+        NaN and infinity refused. The scale is cut from the gradient (nothing depends on
+        it). Eagerly one reduction tells that nothing needs doing (:meth:`checked_norm2`)."""
+        xp = self.xp
+        tiny = float(xp.finfo(self.dtype).smallest_normal)
+        if not (self.traced or tracing(n2)):
+            with np.errstate(invalid="ignore"):
+                m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
+            if bool(m >= tiny):
+                return c, n2
+        self.refuse_nonfinite(a, k, name)
+        big = self.maximum(
+            self.maximum(self.abs(c[0]), self.abs(c[1])),
+            self.maximum(self.abs(c[2]), self.abs(c[-1])),
+        )
+        for e in c[3:-1]:
+            big = self.maximum(big, self.abs(e))
+        f = self.stop(self.where(((n2 < tiny) | (n2 == math.inf)) & (big > 0.0), big, 1.0))
+        c = [e / f for e in c]
+        n2 = c[0] * c[0]
+        for e in c[1:]:
+            n2 = n2 + e * e
+        return c, self.refuse_zero(n2, zero)
+
     def nonfinite(self, a: Any, k: int) -> Any:
         """Where a pose of ``a`` (``k`` trailing dimensions) holds NaN or infinity:
         ``x * 0`` is NaN exactly for those, and a sum keeps the NaN (two passes over the

@@ -136,6 +136,15 @@ def _parts(theta: Any, r: Any, xp: Ops) -> tuple[Any, ...]:
     return small, ts, xp.where(small, 1.0, r), tm * tm, xp.sin(ts), xp.sin(0.5 * ts)
 
 
+def _parts_sq(n2: Any, xp: Ops) -> tuple[Any, ...]:
+    """:func:`_parts` of ``θ = r = sqrt(n2)``, from the squared norm: two ``where`` in
+    place of five (the Taylor branches need θ² only, and ``sqrt`` never sees 0, so its
+    gradient stays finite at θ = 0)."""
+    small = n2 < _SMALL * _SMALL
+    ts = xp.sqrt(xp.where(small, 1.0, n2))
+    return small, ts, ts, xp.where(small, n2, 0.0), xp.sin(ts), xp.sin(0.5 * ts)
+
+
 def _abc(parts: tuple[Any, ...], m: Any, xp: Ops, twist: bool) -> tuple[Any, ...]:
     """``(A m, B m²)``, and with ``twist`` also ``(B m, C m²)``, for ``ω = m u``,
     ``|u| = r``, ``θ = m r`` (``parts`` is :func:`_parts` of θ and r).
@@ -269,13 +278,20 @@ def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps]:
 
 
 def _x_trexp(xp: Any, x: object) -> Any:
-    c, ops = _x_tangent(xp, x)
+    shape = tuple(x.shape)  # type: ignore[attr-defined]
+    if shape[-1:] == (3,) and shape[-2:] != (3, 3):  # a rotation vector: one check on |ω|²
+        v, ops = generic_in(x, xp, "x", (3,), finite=False)
+        c = cols(v, 3)
+        with np.errstate(over="ignore"):  # NumPy-backed namespaces: refused just below
+            n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+        n2 = ops.checked_norm2(n2, v, 1, "x", huge=_HUGE)
+    else:
+        c, ops = _x_tangent(xp, x)
+        u = c[-3:]
+        n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
+        ops.refuse(n2 == math.inf, _HUGE)
     u = c[-3:]
-    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
-    pos = n2 > 0.0  # the double where: sqrt never sees 0, so its gradient stays finite
-    theta = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
-    ops.refuse(theta == math.inf, _HUGE)
-    a, b, *bc = _abc(_parts(theta, theta, ops), 1.0, ops, len(c) == 6)
+    a, b, *bc = _abc(_parts_sq(n2, ops), 1.0, ops, len(c) == 6)
     r = rodrigues(a, b, *u)
     if not bc:
         return ops.out(ops.assemble(r, 3), 2)

@@ -99,11 +99,15 @@ def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
 
 
 def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, GenericOps]:
-    """Components of ``q`` (namespace ``xp``), ``|q|²`` with zero refused, and the ops."""
-    a, ops = generic_in(q, xp, name, (4,))
+    """Components of ``q`` (namespace ``xp``), ``|q|²`` with zero refused, and the ops,
+    for formulas that do not depend on ``|q|``: ``q`` is rescaled where ``|q|²`` is not a
+    normal number (:meth:`GenericOps.scale_free`)."""
+    a, ops = generic_in(q, xp, name, (4,), finite=False)
     c = cols(a, 4)
-    n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
-    return c, ops.refuse_zero(n2, _ZERO_Q.replace("q:", f"{name}:", 1)), ops
+    with np.errstate(over="ignore", invalid="ignore"):  # NumPy-backed namespaces
+        n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
+    c, n2 = ops.scale_free(c, n2, a, 1, name, _ZERO_Q.replace("q:", f"{name}:", 1))
+    return c, n2, ops
 
 
 def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
@@ -514,14 +518,19 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
 
 
 def _x_qinv(xp: Any, q: object) -> Any:
-    c, n2, ops = _x_quat(xp, q)
-    # Where 1/|q|⁴ (the gradient's) would overflow, rescale by m = max |q_i| first; m is
-    # cut from the gradient, exact since q*/|q|² does not depend on it.
+    a, ops = generic_in(q, xp, "q", (4,))
+    c = cols(a, 4)
+    with np.errstate(over="ignore"):  # NumPy-backed namespaces
+        n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
+    # Where |q|² or 1/|q|⁴ (the gradient's) would overflow or underflow, rescale by
+    # m = max |q_i| first; m is cut from the gradient, exact since q*/|q|² does not
+    # depend on it. A zero quaternion is one with m = 0 (|q|² = 0 may be an underflow).
     lim = float(xp.finfo(ops.dtype).max) ** -0.5
     big = ops.maximum(
         ops.maximum(ops.abs(c[0]), ops.abs(c[1])), ops.maximum(ops.abs(c[2]), ops.abs(c[3]))
     )
-    m = ops.stop(ops.where(((n2 < lim) | (n2 > 1.0 / lim)) & (big > 0.0), big, 1.0))
+    big = ops.refuse_zero(big, _ZERO_Q)
+    m = ops.stop(ops.where((n2 < lim) | (n2 > 1.0 / lim), big, 1.0))
     w, x, y, z = (e / m for e in c)
     s = 1.0 / (w * w + x * x + y * y + z * z) / m
     return ops.out(ops.stack((w * s, -x * s, -y * s, -z * s)), 1)
