@@ -381,10 +381,11 @@ def qqmul(q1: object, q2: object) -> FloatArray:
 
 
 def _x_qqmul(xp: Any, q1: object, q2: object) -> Any:
-    a, o1 = generic_in(q1, xp, "q1", (4,))
-    b, o2 = generic_in(q2, xp, "q2", (4,))
+    a, o1 = generic_in(q1, xp, "q1", (4,), finite=False)
+    b, o2 = generic_in(q2, xp, "q2", (4,), finite=False)
     o1.merge(o2)
-    return o1.out(o1.stack(_hamilton(cols(a, 4), cols(b, 4))), 1)
+    out = o1.stack(_hamilton(cols(a, 4), cols(b, 4)))
+    return o1.finite_out(out, 1, ((a, 1, "q1"), (b, 1, "q2")))
 
 
 @blockwise((1, 1), generic=_x_qqmul)
