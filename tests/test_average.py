@@ -27,8 +27,9 @@ ATOL_SCIPY = 2.5e-15
 #: ... and for sets of uniformly random rotations, where the gap between the two largest
 #: eigenvalues can be small: measured 5.0e-15.
 ATOL_SCIPY_UNIFORM = 8e-15
-#: Mean of a symmetric set against its centre: measured 1.3e-15.
-ATOL_SYMMETRIC = 2e-15
+#: Mean of a symmetric set against its centre: measured 1.3e-15 (2.3e-15 on the compiled
+#: kernels, POSEKIT_KERNELS=always, whose r2q sums |q|² in another order).
+ATOL_SYMMETRIC = 3e-15
 
 
 @pytest.fixture

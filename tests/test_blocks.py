@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -63,7 +65,11 @@ def _pairs(got, want):
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_blocked_equals_unblocked(name: str, data: dict[str, np.ndarray]) -> None:
+def test_blocked_equals_unblocked(
+    name: str, data: dict[str, np.ndarray], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    if os.environ.get("POSEKIT_KERNELS") != "always":  # one path for every chunk size
+        monkeypatch.setenv("POSEKIT_KERNELS", "off")
     f, keys, kwargs = CASES[name]
     args = [data[k] for k in keys]
     for g, w in _pairs(f(*args, **kwargs), _chunked(f, args, kwargs)):
@@ -99,6 +105,7 @@ def test_long_batches_are_evaluated_in_blocks(name: str, data: dict[str, np.ndar
     f, keys, kwargs = CASES[name]
     reps = 16 * BLOCK // N + 1  # a block is then at most 1/16 of the batch
     args = [np.concatenate([data[k]] * reps) for k in keys]
+    f(*args, **kwargs)  # a compiled kernel's first call loads it
     tracemalloc.start()
     try:
         out = f(*args, **kwargs)

@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from .._checks import FloatArray, as_real, fast_floats, raise_where
+from . import _kernels
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -249,7 +250,9 @@ BLOCK = 8192
 
 
 def blockwise(
-    trails: tuple[int | None, ...], generic: Callable[..., Any] | None = None
+    trails: tuple[int | None, ...],
+    generic: Callable[..., Any] | None = None,
+    kernel: bool = False,
 ) -> Callable[[_F], _F]:
     """Evaluate a batched function in blocks of :data:`BLOCK` poses along one batch axis.
 
@@ -263,6 +266,8 @@ def blockwise(
 
     With ``generic``, calls with non-NumPy arrays go to ``generic(xp, *args, **kwargs)``
     first, as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path).
+    With ``kernel``, a batch that takes the compiled kernels (:func:`_kernels.takes`) goes
+    whole to ``f``, which hands it to its kernel.
     """
 
     def decorate(f: _F) -> _F:
@@ -282,6 +287,8 @@ def blockwise(
                         break
             x = args[ref] if len(args) > ref else None
             if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
+                return f(*args, **kwargs)
+            if kernel and _kernels.takes(x):
                 return f(*args, **kwargs)
             n = len(x)
             split = []

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
+from . import _kernels
 from ._ops import (
     LAZY,
     GenericOps,
@@ -115,8 +116,12 @@ def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
     return ops.out(ops.assemble(e, 3), 2)
 
 
-@blockwise((1, None), generic=_x_q2r)
+@blockwise((1, None), generic=_x_q2r, kernel=True)
 def _q2r(q: object, hom: bool) -> FloatArray:
+    if not hom:
+        k = _kernels.q2r(q)
+        if k is not None:
+            return k
     c, batch, dtype = quat_in(q)
     (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, "q")
@@ -307,8 +312,11 @@ def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     return ops.out(ops.stack(shepperd_select(r, ops)), 1)
 
 
-@blockwise((2, None, None), generic=_x_r2q)
+@blockwise((2, None, None), generic=_x_r2q, kernel=True)
 def _r2q(R: object, check: object, atol: object) -> FloatArray:
+    k = _kernels.r2q(R, check, atol)
+    if k is not None:
+        return k
     r, batch, dtype, _ = rotation_in(R, "R", check, atol)
     return _shepperd_batch(r, batch or (), dtype)
 
@@ -374,8 +382,11 @@ def _x_qqmul(xp: Any, q1: object, q2: object) -> Any:
     return o1.out(o1.stack(_hamilton(cols(a, 4), cols(b, 4))), 1)
 
 
-@blockwise((1, 1), generic=_x_qqmul)
+@blockwise((1, 1), generic=_x_qqmul, kernel=True)
 def _qqmul(q1: object, q2: object) -> FloatArray:
+    k = _kernels.qqmul(q1, q2)
+    if k is not None:
+        return k
     p, bp, dp = quat_in(q1, "q1")
     q, bq, dq = quat_in(q2, "q2")
     if bp is None and bq is None:
@@ -576,7 +587,7 @@ def _x_qvmul(xp: Any, q: object, v: object) -> Any:
     return ops.out(ops.stack(_rotate(qe, cols(b, 3), 2.0 / n2)), 1)
 
 
-@blockwise((1, 1), generic=_x_qvmul)
+@blockwise((1, 1), generic=_x_qvmul, kernel=True)
 def qvmul(q: object, v: object) -> FloatArray:
     """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
 
@@ -603,6 +614,9 @@ def qvmul(q: object, v: object) -> FloatArray:
     >>> pk.qvmul(q, [1, 0, 0]).round(12) + 0.0
     array([0., 1., 0.])
     """
+    k = _kernels.qvmul(q, v)
+    if k is not None:
+        return k
     qe, bq, dq = quat_in(q)
     ve: Any = single_vector(v, 3)
     bv: tuple[int, ...] | None = None

@@ -1,0 +1,182 @@
+"""The compiled kernels (numba) agree with the NumPy batch paths, and are optional.
+
+Each kernel runs against the NumPy path (``POSEKIT_KERNELS=off``) on random and
+adversarial inputs (identity, angles 1e-12 and pi - 1e-12, half turns about arbitrary
+axes, gimbal lock +- eps), float64 and float32; validation gives the NumPy path's errors;
+the threaded loop is bit-identical to the serial one.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import posekit as pk
+from posekit.core import _kernels
+from strategies import SPECIAL_ANGLES, half_turn, rodrigues
+
+numba = pytest.importorskip("numba")
+
+N = 3000  # above the threshold, below the threaded loop's
+
+
+def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def adversarial_rotations(rng: np.random.Generator) -> np.ndarray:
+    """Random rotations, and every special angle about random axes, half turns included."""
+    axes = rng.normal(size=(40, 3))
+    special = [rodrigues(t, a) for t in SPECIAL_ANGLES for a in axes[:8]]
+    special += [half_turn(a) for a in axes]
+    special += [np.eye(3), -np.diag([1.0, 1.0, -1.0]), np.diag([1.0, -1.0, -1.0])]
+    random = pk.q2r(_unit(rng, N))
+    return np.concatenate([np.array(special), random])
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(12)
+
+
+def both(monkeypatch: pytest.MonkeyPatch, f, *args, **kwargs):
+    """``f`` on the kernels (forced) and on the NumPy path."""
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    got = f(*args, **kwargs)
+    monkeypatch.setenv("POSEKIT_KERNELS", "off")
+    want = f(*args, **kwargs)
+    monkeypatch.delenv("POSEKIT_KERNELS")
+    return got, want
+
+
+def assert_ulps(got: np.ndarray, want: np.ndarray, ulps: float) -> None:
+    assert got.dtype == want.dtype
+    assert got.shape == want.shape
+    eps = float(np.finfo(want.dtype).eps)
+    np.testing.assert_allclose(got, want, rtol=0, atol=ulps * eps * max(1.0, np.abs(want).max()))
+
+
+DTYPES = [np.float64, np.float32]
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_r2q(rng, monkeypatch, dtype) -> None:
+    R = adversarial_rotations(rng).astype(dtype)
+    got, want = both(monkeypatch, pk.r2q, R)
+    assert_ulps(got, want, 4)
+    T = np.tile(np.eye(4, dtype=dtype), (len(R), 1, 1))
+    T[:, :3, :3] = R
+    T[:, :3, 3] = rng.normal(size=(len(R), 3))
+    got, want = both(monkeypatch, pk.r2q, T[: len(T) // 2 * 2].reshape(2, -1, 4, 4), check=False)
+    assert_ulps(got, want, 4)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_q2r_qqmul_qvmul(rng, monkeypatch, dtype) -> None:
+    q = np.concatenate([_unit(rng, N), rng.normal(size=(N, 4)), np.eye(4)]).astype(dtype)
+    q2 = np.roll(q, 5, axis=0)
+    v = rng.normal(size=(len(q), 3)).astype(dtype)
+    assert_ulps(*both(monkeypatch, pk.q2r, q), 4)
+    assert_ulps(*both(monkeypatch, pk.qqmul, q, q2), 4)
+    assert_ulps(*both(monkeypatch, pk.qvmul, q, v), 8)
+
+
+def test_kernels_are_used_and_fall_back(rng, monkeypatch) -> None:
+    """A batch of kernel dtype takes the kernel; other inputs get None (the NumPy path)."""
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    R = pk.q2r(_unit(rng, 50))
+    assert _kernels.r2q(R, True, None) is not None
+    assert _kernels.r2q(R.astype(np.float16), True, None) is None
+    assert _kernels.r2q(R, 1, None) is None  # check not a bool: the NumPy path says so
+    assert _kernels.qqmul(R[:, 0, :], R[:, 1, :]) is None  # wrong shapes
+    monkeypatch.setenv("POSEKIT_KERNELS", "off")
+    assert _kernels.r2q(R, True, None) is None
+    monkeypatch.setenv("POSEKIT_KERNELS", "auto")
+    assert _kernels.r2q(R, True, None) is None  # below the threshold
+    big = np.tile(R, (_kernels.THRESHOLD // 50 + 1, 1, 1))
+    assert _kernels.r2q(big, True, None) is not None
+
+
+def test_always_requires_numba(monkeypatch) -> None:
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    monkeypatch.setitem(_kernels._STATE, "found", False)
+    with pytest.raises(ImportError, match=r"POSEKIT_KERNELS=always needs numba"):
+        pk.q2r(np.ones((5, 4)))
+
+
+@pytest.mark.parametrize(
+    ("f", "args", "message"),
+    [
+        (pk.r2q, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
+        (pk.q2r, ("q",), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)\)"),
+        (pk.qvmul, ("q", "v"), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)"),
+    ],
+)
+def test_errors_are_those_of_the_numpy_path(rng, monkeypatch, f, args, message) -> None:
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    data = {
+        "R": pk.q2r(_unit(rng, 40)).reshape(4, 10, 3, 3),
+        "q": _unit(rng, 40).reshape(4, 10, 4),
+        "v": rng.normal(size=(4, 10, 3)),
+    }
+    data["R"][2, 7] *= 1.01
+    data["q"][2, 7] = 0.0
+    with pytest.raises(ValueError, match=message):
+        f(*(data[a] for a in args))
+    data["R"][2, 7, 0, 0] = data["q"][2, 7, 0] = np.nan
+    with pytest.raises(ValueError, match=r"expected finite numbers"):
+        f(*(data[a] for a in args))
+
+
+def test_unsafe_norms_take_the_rescaling_path(monkeypatch) -> None:
+    q = np.tile([1e-200, 0.0, 0.0, 1e-200], (20, 1))
+    got, want = both(monkeypatch, pk.q2r, q)
+    np.testing.assert_array_equal(got, want)
+    np.testing.assert_allclose(got[0], pk.rotz(np.pi / 2), atol=1e-15)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
+    R = adversarial_rotations(rng).astype(dtype)
+    q = _unit(rng, len(R)).astype(dtype)
+    mod = _kernels._module(dtype == np.float32)
+    for name, args, shape in [
+        ("r2q", (R, 1e-4, True), (4,)),
+        ("q2r", (q, 1e-30, 1e30), (3, 3)),
+        ("qqmul", (q, q[::-1].copy()), (4,)),
+        ("qvmul", (q, R[:, 0, :].copy(), 1e-30, 1e30), (3,)),
+    ]:
+        a, b = (np.empty((len(R), *shape), dtype) for _ in range(2))
+        inputs = [x for x in args if isinstance(x, np.ndarray)]
+        params = args[len(inputs) :]
+        assert getattr(mod, f"{name}_s")(*inputs, a, *params) == 0
+        assert getattr(mod, f"{name}_p")(*inputs, b, *params) == 0
+        np.testing.assert_array_equal(a, b)
+
+
+def test_generated_source_follows_the_formulas(monkeypatch) -> None:
+    """A changed formula is a new module text (so a new cache file), and the text holds
+    the formula's own arithmetic."""
+    text = _kernels.source("float")
+    assert "def _hamilton(p, q):" in text
+    assert "s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2" in text
+    assert "ops" not in text.replace("_ops_", "")
+
+    def _hamilton(p, q):
+        return p
+
+    import posekit.core.quaternions as quaternions
+
+    monkeypatch.setattr(quaternions, "_hamilton", _hamilton)
+    assert _kernels.source("float") != text
+    assert "F = np.float32" in _kernels.source("np.float32")
+
+
+def test_import_posekit_does_not_import_numba() -> None:
+    code = "import sys, posekit; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
