@@ -64,12 +64,16 @@ def _pairs(got, want):
     return zip(*(((got,), (want,)) if not isinstance(got, tuple) else (got, want)), strict=True)
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_blocked_equals_unblocked(
-    name: str, data: dict[str, np.ndarray], monkeypatch: pytest.MonkeyPatch
-) -> None:
-    if os.environ.get("POSEKIT_KERNELS") != "always":  # one path for every chunk size
+@pytest.fixture
+def one_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same path (compiled kernels or not) for the whole batch and for every chunk."""
+    if os.environ.get("POSEKIT_KERNELS") != "always":
         monkeypatch.setenv("POSEKIT_KERNELS", "off")
+
+
+@pytest.mark.usefixtures("one_path")
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_blocked_equals_unblocked(name: str, data: dict[str, np.ndarray]) -> None:
     f, keys, kwargs = CASES[name]
     args = [data[k] for k in keys]
     for g, w in _pairs(f(*args, **kwargs), _chunked(f, args, kwargs)):
@@ -78,6 +82,7 @@ def test_blocked_equals_unblocked(
         np.testing.assert_array_equal(g, w)
 
 
+@pytest.mark.usefixtures("one_path")
 def test_euler_sequence_with_its_string_argument(data: dict[str, np.ndarray]) -> None:
     R = pk.euler2r("zxz", data["angles"])
     want = _chunked(lambda a: pk.euler2r("zxz", a), [data["angles"]], {})

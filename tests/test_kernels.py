@@ -16,7 +16,7 @@ import pytest
 
 import posekit as pk
 from posekit.core import _kernels
-from strategies import SPECIAL_ANGLES, half_turn, rodrigues
+from strategies import SEQUENCES, SPECIAL_ANGLES, half_turn, lock_middles, rodrigues
 
 numba = pytest.importorskip("numba")
 
@@ -85,6 +85,48 @@ def test_q2r_qqmul_qvmul(rng, monkeypatch, dtype) -> None:
     assert_ulps(*both(monkeypatch, pk.qvmul, q, v), 8)
 
 
+def lock_angles(rng: np.random.Generator, seq: str) -> np.ndarray:
+    """Random angles, and angles at gimbal lock of ``seq`` and 1e-12 either side."""
+    a = rng.uniform(-np.pi, np.pi, (N, 3))
+    m = rng.choice([b + d for b in lock_middles(seq) for d in (-1e-12, 0.0, 1e-12)], N // 2)
+    a[: N // 2, 1] = m
+    return a
+
+
+def assert_angles(got: np.ndarray, want: np.ndarray, ulps: float) -> None:
+    """Angles equal to ``ulps`` (radians), a wrap at +-pi counted as no difference."""
+    assert got.dtype == want.dtype
+    d = np.abs(np.angle(np.exp(1j * (got.astype(float) - want.astype(float)))))
+    assert d.max() <= ulps * float(np.finfo(want.dtype).eps) * np.pi
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("seq", SEQUENCES)
+def test_euler_sequences(rng, monkeypatch, seq, dtype) -> None:
+    a = lock_angles(rng, seq).astype(dtype)
+    R, want = both(monkeypatch, pk.euler2r, seq, a)
+    assert_ulps(R, want, 4)
+    got, want = both(monkeypatch, pk.tr2euler, R, seq, unit="deg")
+    assert_angles(np.radians(got), np.radians(want), 8)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_zyz_and_rpy(rng, monkeypatch, dtype) -> None:
+    a = lock_angles(rng, "ZYZ").astype(dtype)
+    R, want = both(monkeypatch, pk.eul2r, a)
+    assert_ulps(R, want, 4)
+    assert_angles(*both(monkeypatch, pk.tr2eul, R), 8)
+    R = adversarial_rotations(rng).astype(dtype)
+    assert_angles(*both(monkeypatch, pk.tr2eul, R), 8)
+    got, want = both(monkeypatch, pk.tr2eul, R, flip=True, unit="deg")
+    assert_angles(np.radians(got), np.radians(want), 8)
+    for order in ("xyz", "zyx"):
+        a = lock_angles(rng, "XYZ" if order == "xyz" else "ZYX").astype(dtype)
+        R, want = both(monkeypatch, pk.rpy2r, a, order=order)
+        assert_ulps(R, want, 4)
+        assert_angles(*both(monkeypatch, pk.tr2rpy, R, order=order), 8)
+
+
 def test_kernels_are_used_and_fall_back(rng, monkeypatch) -> None:
     """A batch of kernel dtype takes the kernel; other inputs get None (the NumPy path)."""
     monkeypatch.setenv("POSEKIT_KERNELS", "always")
@@ -112,6 +154,8 @@ def test_always_requires_numba(monkeypatch) -> None:
     ("f", "args", "message"),
     [
         (pk.r2q, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
+        (pk.tr2eul, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
+        (pk.tr2rpy, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
         (pk.q2r, ("q",), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)\)"),
         (pk.qvmul, ("q", "v"), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)"),
     ],

@@ -252,7 +252,7 @@ BLOCK = 8192
 def blockwise(
     trails: tuple[int | None, ...],
     generic: Callable[..., Any] | None = None,
-    kernel: bool = False,
+    kernel: Callable[..., bool] | None = None,
 ) -> Callable[[_F], _F]:
     """Evaluate a batched function in blocks of :data:`BLOCK` poses along one batch axis.
 
@@ -266,8 +266,9 @@ def blockwise(
 
     With ``generic``, calls with non-NumPy arrays go to ``generic(xp, *args, **kwargs)``
     first, as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path).
-    With ``kernel``, a batch that takes the compiled kernels (:func:`_kernels.takes`) goes
-    whole to ``f``, which hands it to its kernel.
+    With ``kernel`` (a test of the arguments, such as :func:`same_batch`), a batch that
+    passes it and takes the compiled kernels (:func:`_kernels.takes`) goes whole to ``f``,
+    which hands it to its kernel.
     """
 
     def decorate(f: _F) -> _F:
@@ -288,7 +289,7 @@ def blockwise(
             x = args[ref] if len(args) > ref else None
             if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
                 return f(*args, **kwargs)
-            if kernel and _kernels.takes(x):
+            if kernel is not None and _kernels.takes(x) and kernel(*args, **kwargs):
                 return f(*args, **kwargs)
             n = len(x)
             split = []
@@ -310,6 +311,17 @@ def blockwise(
         return wrapper  # type: ignore[return-value]
 
     return decorate
+
+
+def any_args(*args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for functions whose kernel takes any call."""
+    return True
+
+
+def same_batch(a: Any, b: Any, *args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for two arrays with one batch shape and
+    dtype (the kernels do not broadcast)."""
+    return type(b) is np.ndarray and b.dtype == a.dtype and b.shape[:-1] == a.shape[:-1]
 
 
 def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs: Any) -> Any:

@@ -41,6 +41,7 @@ from .._checks import (
     three,
     unit_factor,
 )
+from . import _kernels
 from ._ops import (
     F64,
     PI,
@@ -48,6 +49,7 @@ from ._ops import (
     GenericOps,
     Ops,
     ScalarOps,
+    any_args,
     assemble,
     blockwise,
     entries,
@@ -370,6 +372,9 @@ def _single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
 
 
 def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
+    k = None if hom else _kernels.euler_matrix(ZYZ, args, unit, (0, 1, 2))
+    if k is not None:
+        return k
     a, b, c, batch, dtype, xp = angles_in(args, unit, ("phi", "theta", "psi"))
     return matrix_out(ZYZ.matrix(a, b, c, xp), batch, dtype, hom)
 
@@ -383,7 +388,7 @@ def _x_eul2tr(xp: Any, *angles: object, unit: str = "rad") -> Any:
     return _x_eul2r(xp, *angles, unit=unit, hom=True)
 
 
-@blockwise((1,), generic=_x_eul2r)
+@blockwise((1,), generic=_x_eul2r, kernel=any_args)
 def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -497,18 +502,26 @@ def _x_tr2eul(xp: Any, R: object, flip: bool, unit: str, check: object, atol: ob
     return x_angles_out(ops, a, b, c, unit)
 
 
-@blockwise((2, None, None, None, None), generic=_x_tr2eul)
+@blockwise((2, None, None, None, None), generic=_x_tr2eul, kernel=any_args)
 def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> FloatArray:
+    k = _kernels.euler_angles(ZYZ, R, False, (0, 1, 2), unit, (check, atol), flip)
+    if k is not None:
+        return k
     unit_factor(unit)
     r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     tol = lock_tol(dtype)
     a, b, c = _zyz_angles(r, False, tol, xp)
     if flip:
-        moved = xp.hypot(r[2], r[5]) > tol
-        a = xp.where(moved, xp.wrap(a + PI), a)
-        c = xp.where(moved, xp.wrap(c + PI), c)
-        b = -b
+        a, b, c = zyz_flip(r, (a, b, c), tol, xp)
     return angles_out(a, b, c, batch, dtype, unit)
+
+
+def zyz_flip(r: Any, abc: tuple[Any, Any, Any], tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+    """The other ZYZ solution of the rotation with entries ``r``, ``θ ≤ 0``: ``φ`` and
+    ``ψ`` moved by π (unless at lock, where ``|r13, r23|`` <= ``tol``), ``θ`` negated."""
+    a, b, c = abc
+    moved = xp.hypot(r[2], r[5]) > tol
+    return xp.where(moved, xp.wrap(a + PI), a), -b, xp.where(moved, xp.wrap(c + PI), c)
 
 
 # -- every other sequence --------------------------------------------------------------
@@ -516,6 +529,9 @@ def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> Fl
 
 def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
     p, reverse = checked_plan(seq)
+    k = None if hom else _kernels.euler_matrix(p, args, unit, (2, 1, 0) if reverse else (0, 1, 2))
+    if k is not None:
+        return k
     a, b, c, batch, dtype, xp = angles_in(args, unit, ("a", "b", "c"))
     if reverse:
         a, c = c, a
@@ -534,7 +550,7 @@ def _x_euler2tr(xp: Any, seq: str, *angles: object, unit: str = "rad") -> Any:
     return _x_euler2r(xp, seq, *angles, unit=unit, hom=True)
 
 
-@blockwise((None, 1), generic=_x_euler2r)
+@blockwise((None, 1), generic=_x_euler2r, kernel=any_args)
 def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
 
@@ -598,7 +614,7 @@ def _x_tr2euler(
     return x_angles_out(ops, a, b, c, unit)
 
 
-@blockwise((2, None), generic=_x_tr2euler)
+@blockwise((2, None), generic=_x_tr2euler, kernel=any_args)
 def tr2euler(
     R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: float | None = None
 ) -> FloatArray:
@@ -643,6 +659,10 @@ def tr2euler(
     array([0.1, 0.2, 0.3])
     """
     p, reverse = checked_plan(seq)
+    order = (2, 1, 0) if reverse else (0, 1, 2)
+    k = _kernels.euler_angles(p, R, reverse, order, unit, (check, atol))
+    if k is not None:
+        return k
     unit_factor(unit)
     r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     a, b, c = p.extract(r, reverse, lock_tol(dtype), xp)

@@ -29,6 +29,7 @@ from . import _kernels
 from ._ops import (
     LAZY,
     GenericOps,
+    any_args,
     as_points,
     assemble,
     blockwise,
@@ -36,6 +37,7 @@ from ._ops import (
     generic_in,
     lazy,
     other,
+    same_batch,
     scaled,
     single_entries,
     single_vector,
@@ -116,7 +118,7 @@ def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
     return ops.out(ops.assemble(e, 3), 2)
 
 
-@blockwise((1, None), generic=_x_q2r, kernel=True)
+@blockwise((1, None), generic=_x_q2r, kernel=lambda q, hom: not hom)
 def _q2r(q: object, hom: bool) -> FloatArray:
     if not hom:
         k = _kernels.q2r(q)
@@ -312,7 +314,7 @@ def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     return ops.out(ops.stack(shepperd_select(r, ops)), 1)
 
 
-@blockwise((2, None, None), generic=_x_r2q, kernel=True)
+@blockwise((2, None, None), generic=_x_r2q, kernel=any_args)
 def _r2q(R: object, check: object, atol: object) -> FloatArray:
     k = _kernels.r2q(R, check, atol)
     if k is not None:
@@ -382,7 +384,7 @@ def _x_qqmul(xp: Any, q1: object, q2: object) -> Any:
     return o1.out(o1.stack(_hamilton(cols(a, 4), cols(b, 4))), 1)
 
 
-@blockwise((1, 1), generic=_x_qqmul, kernel=True)
+@blockwise((1, 1), generic=_x_qqmul, kernel=same_batch)
 def _qqmul(q1: object, q2: object) -> FloatArray:
     k = _kernels.qqmul(q1, q2)
     if k is not None:
@@ -587,7 +589,7 @@ def _x_qvmul(xp: Any, q: object, v: object) -> Any:
     return ops.out(ops.stack(_rotate(qe, cols(b, 3), 2.0 / n2)), 1)
 
 
-@blockwise((1, 1), generic=_x_qvmul, kernel=True)
+@blockwise((1, 1), generic=_x_qvmul, kernel=same_batch)
 def qvmul(q: object, v: object) -> FloatArray:
     """Rotate vectors by quaternions: ``v' = q ⊗ (0, v) ⊗ q⁻¹``, i.e. ``q2r(q) @ v``.
 

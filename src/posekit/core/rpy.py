@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, unit_factor
-from ._ops import ScalarOps, blockwise, single_entries
+from . import _kernels
+from ._ops import ScalarOps, any_args, blockwise, single_entries
 from .euler import (
     _TOL64,
     XYZ,
@@ -47,6 +48,10 @@ _ZYX = plan("ZYX")[0]
 
 def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArray:
     xyz = order_choice(order)
+    if not hom:
+        k = _kernels.euler_matrix(XYZ if xyz else _ZYX, args, unit, (0, 1, 2) if xyz else (2, 1, 0))
+        if k is not None:
+            return k
     r, p, y, batch, dtype, xp = angles_in(args, unit, ("roll", "pitch", "yaw"))
     e = XYZ.matrix(r, p, y, xp) if xyz else _ZYX.matrix(y, p, r, xp)
     return matrix_out(e, batch, dtype, hom)
@@ -75,7 +80,7 @@ def _x_tr2rpy(xp: Any, R: object, xyz: bool, unit: str, check: object, atol: obj
     return x_angles_out(ops, roll, pitch, yaw, unit)
 
 
-@blockwise((1,), generic=_x_rpy2r)
+@blockwise((1,), generic=_x_rpy2r, kernel=any_args)
 def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Rotation matrix from roll, pitch and yaw.
 
@@ -189,8 +194,12 @@ def tr2rpy(
     return _tr2rpy(R, xyz, unit, check, atol)
 
 
-@blockwise((2, None, None, None, None), generic=_x_tr2rpy)
+@blockwise((2, None, None, None, None), generic=_x_tr2rpy, kernel=any_args)
 def _tr2rpy(R: object, xyz: bool, unit: str, check: object, atol: object) -> FloatArray:
+    p, zero_last, order = (XYZ, False, (0, 1, 2)) if xyz else (_ZYX, True, (2, 1, 0))
+    k = _kernels.euler_angles(p, R, zero_last, order, unit, (check, atol))
+    if k is not None:
+        return k
     unit_factor(unit)
     r, batch, dtype, xp = rotation_in(R, "R", check, atol)
     tol = lock_tol(dtype)
