@@ -127,6 +127,24 @@ def test_zyz_and_rpy(rng, monkeypatch, dtype) -> None:
         assert_angles(*both(monkeypatch, pk.tr2rpy, R, order=order), 8)
 
 
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_trinv_and_se3_composition(rng, monkeypatch, dtype) -> None:
+    T = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
+    T2 = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
+    assert_ulps(*both(monkeypatch, pk.trinv, T), 4)
+
+    def product(a, b):
+        return (pk.SE3(a) * pk.SE3(b)).A
+
+    got, want = both(monkeypatch, product, T, T2)
+    assert_ulps(got, want, 4)
+    np.testing.assert_array_equal(got[..., 3, :], want[..., 3, :])
+    T[1, 5, 0, 3] = np.inf
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    with pytest.raises(ValueError, match=r"T: expected finite numbers.*\(1, 5, 0, 3\)"):
+        pk.trinv(T)
+
+
 def test_kernels_are_used_and_fall_back(rng, monkeypatch) -> None:
     """A batch of kernel dtype takes the kernel; other inputs get None (the NumPy path)."""
     monkeypatch.setenv("POSEKIT_KERNELS", "always")

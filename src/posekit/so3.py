@@ -47,6 +47,7 @@ from ._rotations import (
     overflow_error,
     points_error,
 )
+from .core import _kernels
 from .core._ops import eager_foreign, eager_other, generic_in
 from .core.average import angdist, trmean
 from .core.interp import trinterp
@@ -194,6 +195,8 @@ class MatrixPose(Rotations):
                 return cls._wrap(foreign_product(a, b, self, other))
             if a.ndim == 2 and b.ndim == 2:
                 out = a.dot(b)  # the BLAS product of a @ b, at half of matmul's overhead
+            elif (k := _kernels.compose(a, b)) is not None:  # SE3, compiled (posekit[fast])
+                out = k
             else:
                 try:
                     out = a @ b

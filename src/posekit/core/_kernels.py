@@ -218,6 +218,38 @@ def euler_angles(
     return out.reshape(*R.shape[:-2], 3)  # type: ignore[attr-defined]
 
 
+def _top(a: str) -> str:
+    """The twelve entries of the top three rows of the 4x4 pose i of ``a``."""
+    return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(4)) + ")"
+
+
+def trinv(T: object) -> Any:
+    """:func:`~posekit.trinv` of a batch by the kernel, or None."""
+    a = _flat(T, (4, 4))
+    if a is None:
+        return None
+    out = np.empty_like(a)
+    if run("trinv", len(a), a, out):
+        return None
+    return out.reshape(T.shape)  # type: ignore[attr-defined]
+
+
+def compose(a: Any, b: Any) -> Any:
+    """``a @ b`` of two batches of rigid transforms ``(..., 4, 4)`` of one shape and dtype
+    (the classes' ``SE3 * SE3``) by the kernel, or None. The values are not checked (the
+    classes hold valid poses). Only from :data:`THRESHOLD` poses, also under
+    ``POSEKIT_KERNELS=always``: the product then differs from NumPy's ``a @ b`` by rounding
+    (a few ulp), and smaller batches stay equal to it."""
+    if type(a) is not np.ndarray or a.ndim < 3 or math.prod(a.shape[:-2]) < THRESHOLD:
+        return None
+    ab = _pair(a, b, (4, 4), (4, 4))
+    if ab is None or a.shape != b.shape:
+        return None
+    out = np.empty_like(ab[0])
+    run("compose", len(out), *ab, out)
+    return out.reshape(a.shape)
+
+
 def run(name: str, n: int, *args: Any) -> int:
     """Run kernel ``name`` over ``n`` poses (serial or threaded); the count of bad poses."""
     module = _module(args[0].dtype.itemsize == 4)
@@ -273,9 +305,11 @@ def _cache_dir() -> Any:
 
 def _formulas() -> list[Any]:
     """The formula functions the loops call (their dependencies follow them in)."""
-    from . import euler, quaternions, rotations
+    from . import euler, quaternions, rotations, transforms
 
     return [
+        transforms._inverse_entries,
+        transforms.product_entries,
         quaternions._r_entries,
         quaternions._shepperd_single,
         quaternions._hamilton,
@@ -549,6 +583,35 @@ _ANGLES = (
 #: The loops: signature and body (the ``def name_s`` is added by :func:`source`). Each
 #: returns the number of poses that the NumPy path must see (its checks, its rescaling).
 _LOOPS = {
+    "trinv": """(a, out):
+    bad = 0
+    for i in prange(a.shape[0]):
+        t = 0.0
+        for j in range(4):
+            for m in range(4):
+                t += a[i, j, m]
+        if not (t - t == 0.0):
+            bad += 1
+            continue
+        e = _inverse_entries("""
+    + _top("a")
+    + """)
+        for j in range(16):
+            out[i, j // 4, j % 4] = e[j]
+    return bad
+""",
+    "compose": """(a, b, out):
+    for i in prange(a.shape[0]):
+        e = product_entries("""
+    + _top("a")
+    + ", "
+    + _top("b")
+    + """)
+        for j in range(12):
+            out[i, j // 4, j % 4] = e[j]
+        out[i, 3, 0], out[i, 3, 1], out[i, 3, 2], out[i, 3, 3] = 0.0, 0.0, 0.0, 1.0
+    return 0
+""",
     "r2q": """(a, out, tol, check):
     tol = F(tol)
     bad = 0

@@ -20,7 +20,19 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from ._ops import LAZY, as_points, assemble, blockwise, cols, generic_in, lazy, other, single_vector
+from . import _kernels
+from ._ops import (
+    LAZY,
+    any_args,
+    as_points,
+    assemble,
+    blockwise,
+    cols,
+    generic_in,
+    lazy,
+    other,
+    single_vector,
+)
 from .rotations import atol_value, default_atol, elementary, generic_tol, hom_entries, isrot
 
 __all__ = [
@@ -336,7 +348,29 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
-@blockwise((2,), generic=_x_trinv)
+def product_entries(a: Any, b: Any) -> tuple[Any, ...]:
+    """The top three rows of ``A B = [[R1 R2, R1 t2 + t1], [0, 1]]`` from those of two rigid
+    transforms (twelve entries each, row-major): the product the batched compiled kernel
+    of ``SE3 * SE3`` computes (the NumPy path is ``a @ b``)."""
+    a11, a12, a13, a14, a21, a22, a23, a24, a31, a32, a33, a34 = a
+    b11, b12, b13, b14, b21, b22, b23, b24, b31, b32, b33, b34 = b
+    return (
+        a11 * b11 + a12 * b21 + a13 * b31,
+        a11 * b12 + a12 * b22 + a13 * b32,
+        a11 * b13 + a12 * b23 + a13 * b33,
+        a11 * b14 + a12 * b24 + a13 * b34 + a14,
+        a21 * b11 + a22 * b21 + a23 * b31,
+        a21 * b12 + a22 * b22 + a23 * b32,
+        a21 * b13 + a22 * b23 + a23 * b33,
+        a21 * b14 + a22 * b24 + a23 * b34 + a24,
+        a31 * b11 + a32 * b21 + a33 * b31,
+        a31 * b12 + a32 * b22 + a33 * b32,
+        a31 * b13 + a32 * b23 + a33 * b33,
+        a31 * b14 + a32 * b24 + a33 * b34 + a34,
+    )
+
+
+@blockwise((2,), generic=_x_trinv, kernel=any_args)
 def trinv(T: object) -> FloatArray:
     """Inverse of homogeneous transforms, in closed form: ``[[Rᵀ, -Rᵀ t], [0, 1]]``.
 
@@ -362,6 +396,9 @@ def trinv(T: object) -> FloatArray:
         e = T.ravel().tolist()
         if math.isfinite(sum(e)):
             return assemble(_inverse_entries(e), None, 4, np.float64)
+    k = _kernels.trinv(T)
+    if k is not None:
+        return k
     a = as_shaped(T, "T", (4, 4))
     Rt = np.swapaxes(a[..., :3, :3], -1, -2)
     out = np.empty_like(a)
