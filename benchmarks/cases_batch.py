@@ -33,6 +33,7 @@ from .registry import (
     Inputs,
     Timed,
     Variant,
+    numpy_path,
     rebuilds_rotation,
     same,
     same_quaternion,
@@ -71,6 +72,7 @@ def batch_case(
 ) -> Case:
     """A batch case on the inputs ``keys``; ``edges`` are single-pose special inputs."""
     make = ins.make(*keys)
+    mine = [numpy_path(v) for v in variants if v.lib == "posekit"][:1]
     return Case(
         name,
         title,
@@ -78,7 +80,7 @@ def batch_case(
         "batch",
         make,
         error,
-        tuple(variants),
+        (*variants[:1], *mine, *variants[1:]),
         ins.batch_edges(edges, make) if edges is not None else (lambda: []),
     )
 

@@ -29,6 +29,7 @@ ATOL = 1e-9
 #: Table columns, in order: posekit, the two floors, then the peers.
 LIBS = (
     "posekit",
+    "posekit.numpy",
     "posekit.nocheck",
     "math",
     "numpy",
@@ -43,6 +44,7 @@ LIBS = (
 )
 LABELS = {
     "posekit": "posekit",
+    "posekit.numpy": "posekit NumPy path",
     "posekit.nocheck": "posekit check=False",
     "math": "math floor",
     "numpy": "NumPy floor",
@@ -55,9 +57,11 @@ LABELS = {
     "pytransform3d.fast": "pytransform3d fast path",
     "quaternion": "numpy-quaternion",
 }
-#: Columns that are references, not peers: the two floors, and posekit itself without the
-#: validity check of the functions that read a rotation (what the check costs).
-FLOORS = ("math", "numpy", "posekit.nocheck")
+#: Columns that are references, not peers: the two floors, posekit itself without the
+#: validity check of the functions that read a rotation (what the check costs), and
+#: posekit's NumPy path (``POSEKIT_KERNELS=off``: what the compiled kernels gain; the
+#: posekit column takes them when numba is installed).
+FLOORS = ("math", "numpy", "posekit.nocheck", "posekit.numpy")
 PEERS = tuple(lib for lib in LIBS if lib != "posekit" and lib not in FLOORS)
 #: A peer's *fast path* column (its fastest equivalent call: input trusted or only checked,
 #: as posekit's, objects prepared where they store the input) and its default column.
@@ -67,6 +71,7 @@ FAST = {"scipy.fast": "scipy", "pytransform3d.fast": "pytransform3d"}
 _MODULE = {
     "posekit": ("posekit", "posekit"),
     "posekit.nocheck": ("posekit", "posekit"),
+    "posekit.numpy": ("posekit", "posekit"),
     "math": ("math", ""),
     "numpy": ("numpy", "numpy"),
     "spatialmath.base": ("spatialmath.base", "spatialmath-python"),
@@ -133,6 +138,31 @@ class Variant:
         if self.needs and getattr(pk, self.needs, None) is None:
             return f"posekit.{self.needs} does not exist yet"
         return unavailable(self.lib)
+
+
+def numpy_path(v: Variant) -> Variant:
+    """The posekit variant ``v`` on posekit's NumPy path: its call with
+    ``POSEKIT_KERNELS=off`` (the switch costs a microsecond per call)."""
+    import os
+
+    def prepare(x: Inputs) -> Timed:
+        timed = v.prepare(x)
+
+        def call() -> Any:
+            old = os.environ.get("POSEKIT_KERNELS")
+            os.environ["POSEKIT_KERNELS"] = "off"
+            try:
+                return timed()
+            finally:
+                if old is None:
+                    del os.environ["POSEKIT_KERNELS"]
+                else:
+                    os.environ["POSEKIT_KERNELS"] = old
+
+        return call
+
+    prepare.setup = getattr(v.prepare, "setup", "")  # type: ignore[attr-defined]
+    return Variant("posekit.numpy", v.call + ", POSEKIT_KERNELS=off", prepare, v.read, v.needs)
 
 
 @dataclass(frozen=True)

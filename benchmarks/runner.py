@@ -23,7 +23,7 @@ from .registry import ATOL, Case, Edge, Inputs, Timed, Variant
 from .timing import Settings, calibrate, interleaved, once, quantiles, traced_call
 
 SEED = 20240601
-SWEEP_LIBS = ("posekit", "numpy", "scipy", "scipy.fast")
+SWEEP_LIBS = ("posekit", "posekit.numpy", "numpy", "scipy", "scipy.fast")
 
 
 @dataclass
