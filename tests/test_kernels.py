@@ -100,18 +100,29 @@ def assert_angles(got: np.ndarray, want: np.ndarray, ulps: float) -> None:
     assert d.max() <= ulps * float(np.finfo(want.dtype).eps) * np.pi
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
 @pytest.mark.parametrize("seq", SEQUENCES)
-def test_euler_sequences(rng, monkeypatch, seq, dtype) -> None:
-    a = lock_angles(rng, seq).astype(dtype)
+def test_euler_sequences(rng, monkeypatch, seq) -> None:
+    a = lock_angles(rng, seq)
     R, want = both(monkeypatch, pk.euler2r, seq, a)
     assert_ulps(R, want, 4)
     got, want = both(monkeypatch, pk.tr2euler, R, seq, unit="deg")
     assert_angles(np.radians(got), np.radians(want), 8)
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-def test_zyz_and_rpy(rng, monkeypatch, dtype) -> None:
+def test_euler_kernels_are_for_float64(rng, monkeypatch) -> None:
+    """On float32, NumPy's vectorised trigonometry is as fast: the NumPy path runs."""
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    R = pk.q2r(_unit(rng, 50))
+    zyz = pk.core.euler.ZYZ
+    assert _kernels.euler_angles(zyz, R, False, (0, 1, 2), "rad", (True, None)) is not None
+    f32 = R.astype(np.float32)
+    assert _kernels.euler_angles(zyz, f32, False, (0, 1, 2), "rad", (True, None)) is None
+    assert _kernels.euler_matrix(zyz, (f32[:, 0],), "rad", (0, 1, 2)) is None
+    assert pk.tr2eul(f32).dtype == np.float32
+
+
+def test_zyz_and_rpy(rng, monkeypatch) -> None:
+    dtype = np.float64
     a = lock_angles(rng, "ZYZ").astype(dtype)
     R, want = both(monkeypatch, pk.eul2r, a)
     assert_ulps(R, want, 4)

@@ -12,8 +12,9 @@ of its text, imported, and its loops compiled by numba with ``cache=True``: a ch
 formula is a new file, so a stale cache cannot be read. Each loop is compiled twice,
 serial and with ``prange`` (bit-identical: every pose is computed alone).
 
-Kernels run only on a NumPy array of float64 or float32 with at least :data:`THRESHOLD`
-poses, and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
+Kernels run only on a NumPy array of float64 or float32 (the Euler angles: float64, as
+NumPy's vectorised float32 trigonometry is as fast) with at least :data:`THRESHOLD` poses,
+and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
 at the first such call. Environment: ``POSEKIT_KERNELS=off`` disables them,
 ``POSEKIT_KERNELS=always`` uses them from one pose on and requires numba (the test suite's
 second run). Value checks: a kernel reports how many poses fail (not finite, not a
@@ -171,7 +172,7 @@ def euler_matrix(p: Any, args: tuple[object, ...], unit: object, order: tuple[in
     """``p.matrix`` of the angles ``args`` (one ``(..., 3)`` array, taken in ``order``) in
     ``unit`` by the kernel, as ``(..., 3, 3)``, or None."""
     a = _flat(args[0], (3,)) if len(args) == 1 else None
-    if a is None:
+    if a is None or a.dtype != DTYPES[0]:  # float32: NumPy's vectorised trigonometry
         return None
     from .._checks import unit_factor
 
@@ -201,7 +202,7 @@ def euler_angles(
     a = _flat(R, (3, 3))
     if a is None:
         a = _flat(R, (4, 4))
-    if a is None or type(check) is not bool or type(flip) is not bool:
+    if a is None or a.dtype != DTYPES[0] or type(check) is not bool or type(flip) is not bool:
         return None
     from .._checks import unit_factor
     from .euler import lock_tol
