@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import posekit as pk
-from posekit.core import _kernels
+from posekit.core import _kernel_source, _kernels
 from strategies import SEQUENCES, SPECIAL_ANGLES, half_turn, lock_middles, rodrigues
 
 numba = pytest.importorskip("numba")
@@ -234,7 +234,7 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
 def test_generated_source_follows_the_formulas(monkeypatch) -> None:
     """A changed formula is a new module text (so a new cache file), and the text holds
     the formula's own arithmetic."""
-    text = _kernels.source("float")
+    text = _kernel_source.source("float")
     assert "def _hamilton(p, q):" in text
     assert "s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2" in text
     assert "ops" not in text.replace("_ops_", "")
@@ -245,8 +245,8 @@ def test_generated_source_follows_the_formulas(monkeypatch) -> None:
     import posekit.core.quaternions as quaternions
 
     monkeypatch.setattr(quaternions, "_hamilton", _hamilton)
-    assert _kernels.source("float") != text
-    assert "F = np.float32" in _kernels.source("np.float32")
+    assert _kernel_source.source("float") != text
+    assert "F = np.float32" in _kernel_source.source("np.float32")
 
 
 def test_import_posekit_does_not_import_numba() -> None:
