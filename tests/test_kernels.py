@@ -231,6 +231,21 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
         np.testing.assert_array_equal(a, b)
 
 
+def test_the_threaded_path_is_taken_and_respects_the_thread_count(rng, monkeypatch) -> None:
+    R = adversarial_rotations(rng)
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    serial = pk.r2q(R)
+    monkeypatch.setattr(_kernels, "PARALLEL", 100)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = pk.r2q(R)
+    finally:
+        numba.set_num_threads(threads)
+    np.testing.assert_array_equal(pk.r2q(R), serial)
+    np.testing.assert_array_equal(one, serial)
+
+
 def test_generated_source_follows_the_formulas(monkeypatch) -> None:
     """A changed formula is a new module text (so a new cache file), and the text holds
     the formula's own arithmetic."""
