@@ -1,11 +1,12 @@
 """The source of the compiled kernels, generated from the formula functions, and its loading.
 
-No maths lives here. For each kernel, :func:`source` copies the scalar formula functions
-the single-pose fast paths run (``_r_entries``, ``_shepperd_single``, ``_hamilton``, ...)
-with :func:`inspect.getsource`, rewrites them mechanically (:class:`_Rewrite`: the ``ops``
+No maths lives here. For each kernel, :func:`source` copies the formula functions
+(``_r_entries``, ``shepperd_select``, ``_hamilton``, the Euler plans' methods, ...) with
+:func:`inspect.getsource` and rewrites them mechanically (:class:`_Rewrite`: the ``ops``
 argument becomes a module-level namespace of the :class:`~posekit.core._ops.ScalarOps`
 functions, also copied; a float literal ``c`` becomes ``F(c)``, so that a float32 kernel
-computes in float32 as NumPy does with Python floats; a returned list becomes a tuple) and
+computes in float32 as NumPy does with Python floats; a returned list becomes a tuple; a
+comprehension of known length becomes a tuple display), then
 appends a loop over the poses (:data:`_LOOPS`: reads, one formula call, writes, a count of
 the poses the validated path must see). The module is written to a file named by the hash
 of its text, imported, and its loops compiled by numba with ``cache=True``: a changed
@@ -63,7 +64,7 @@ def _formulas() -> list[Any]:
         transforms._inverse_entries,
         transforms.product_entries,
         quaternions._r_entries,
-        quaternions._shepperd_single,
+        quaternions.shepperd_select,
         quaternions._hamilton,
         quaternions._rotate,
         rotations.single_rotation_ok,
@@ -146,7 +147,7 @@ def _copy(
     rw = _Rewrite()
     if this is not None:
         fn = _specialise(fn, this, rw.names)
-    fn = rw.visit(fn)
+    fn = rw.visit(_unroll(fn))
     fn.name, fn.decorator_list = name, [ast.Name("njit", ast.Load())]
     done[name] = ""  # placeholder: recursion stops here, order follows dependencies
     for g in sorted(rw.names):
@@ -212,10 +213,8 @@ class _Rewrite:
 
 def _specialise(fn: Any, this: Any, names: set[str]) -> Any:
     """``fn`` (a method's AST) with ``self`` dropped and ``self.x`` replaced by the value of
-    ``this.x`` (a function by its name, recorded in ``names``); a comprehension over a
-    constant tuple becomes the tuple of its elements, ``tuple(...)`` of one the tuple."""
+    ``this.x`` (a function by its name, recorded in ``names``)."""
     import ast
-    import copy
     import types
 
     class Bind(ast.NodeTransformer):
@@ -228,12 +227,50 @@ def _specialise(fn: Any, this: Any, names: set[str]) -> Any:
                 return ast.Constant(v)
             return self.generic_visit(n)
 
+    fn.args.args = [a for a in fn.args.args if a.arg != "self"]
+    return Bind().visit(fn)
+
+
+def _unroll(fn: Any) -> Any:
+    """``fn`` with every comprehension over a constant tuple, a ``range`` of constants or a
+    name bound earlier to a tuple display replaced by the tuple of its elements (numba then
+    keeps them in registers, not in a list), and ``tuple(...)`` of a tuple by the tuple."""
+    import ast
+    import copy
+
+    lengths: dict[str, int] = {}
+
     class Unroll(ast.NodeTransformer):
+        def visit_Assign(self, n: ast.Assign) -> Any:
+            self.generic_visit(n)
+            for t in n.targets:
+                if isinstance(t, ast.Name):
+                    lengths.pop(t.id, None)
+                    if isinstance(n.value, ast.Tuple):
+                        lengths[t.id] = len(n.value.elts)
+            return n
+
         def comp(self, n: Any) -> Any:
             self.generic_visit(n)
             (g,) = n.generators
-            values: Any = g.iter.value if isinstance(g.iter, ast.Constant) else None
-            if g.ifs or not isinstance(values, tuple):
+            it = g.iter
+            values: Any = None
+            if isinstance(it, ast.Constant) and isinstance(it.value, tuple):
+                values = [ast.Constant(v) for v in it.value]
+            elif (
+                isinstance(it, ast.Call)
+                and isinstance(it.func, ast.Name)
+                and it.func.id == "range"
+                and all(isinstance(a, ast.Constant) for a in it.args)
+            ):
+                bounds: Any = [getattr(a, "value", 0) for a in it.args]
+                values = [ast.Constant(v) for v in range(*bounds)]
+            elif isinstance(it, ast.Name) and it.id in lengths:
+                values = [
+                    ast.Subscript(ast.Name(it.id, ast.Load()), ast.Constant(k), ast.Load())
+                    for k in range(lengths[it.id])
+                ]
+            if g.ifs or values is None:
                 return n
             elts = [_substitute(copy.deepcopy(n.elt), g.target, v) for v in values]
             return ast.Tuple(elts, ast.Load())
@@ -251,23 +288,23 @@ def _specialise(fn: Any, this: Any, names: set[str]) -> Any:
                 return a[0]
             return n
 
-    fn.args.args = [a for a in fn.args.args if a.arg != "self"]
-    return Unroll().visit(Bind().visit(fn))
+    return Unroll().visit(fn)
 
 
 def _substitute(node: Any, target: Any, value: Any) -> Any:
-    """``node`` with the names of ``target`` (a name or a tuple of names) bound to
-    ``value`` as constants."""
+    """``node`` with the names of ``target`` (a name, or a tuple of names for a constant
+    tuple) replaced by ``value`` (an expression)."""
     import ast
+    import copy
 
     if isinstance(target, ast.Name):
         binding = {target.id: value}
     else:
-        binding = {t.id: v for t, v in zip(target.elts, value, strict=True)}
+        binding = {t.id: ast.Constant(v) for t, v in zip(target.elts, value.value, strict=True)}
 
     class Sub(ast.NodeTransformer):
         def visit_Name(self, n: ast.Name) -> Any:
-            return ast.Constant(binding[n.id]) if n.id in binding else n
+            return copy.deepcopy(binding[n.id]) if n.id in binding else n
 
     return Sub().visit(node)
 
@@ -383,7 +420,7 @@ _LOOPS = {
         if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
             bad += 1
             continue
-        q = _shepperd_single(r)
+        q = shepperd_select(r)
         for j in range(4):
             out[i, j] = q[j]
     return bad
