@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -62,6 +64,14 @@ def _pairs(got, want):
     return zip(*(((got,), (want,)) if not isinstance(got, tuple) else (got, want)), strict=True)
 
 
+@pytest.fixture
+def one_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same path (compiled kernels or not) for the whole batch and for every chunk."""
+    if os.environ.get("POSEKIT_KERNELS") != "always":
+        monkeypatch.setenv("POSEKIT_KERNELS", "off")
+
+
+@pytest.mark.usefixtures("one_path")
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_blocked_equals_unblocked(name: str, data: dict[str, np.ndarray]) -> None:
     f, keys, kwargs = CASES[name]
@@ -72,6 +82,7 @@ def test_blocked_equals_unblocked(name: str, data: dict[str, np.ndarray]) -> Non
         np.testing.assert_array_equal(g, w)
 
 
+@pytest.mark.usefixtures("one_path")
 def test_euler_sequence_with_its_string_argument(data: dict[str, np.ndarray]) -> None:
     R = pk.euler2r("zxz", data["angles"])
     want = _chunked(lambda a: pk.euler2r("zxz", a), [data["angles"]], {})
@@ -99,6 +110,7 @@ def test_long_batches_are_evaluated_in_blocks(name: str, data: dict[str, np.ndar
     f, keys, kwargs = CASES[name]
     reps = 16 * BLOCK // N + 1  # a block is then at most 1/16 of the batch
     args = [np.concatenate([data[k]] * reps) for k in keys]
+    f(*args, **kwargs)  # a compiled kernel's first call loads it
     tracemalloc.start()
     try:
         out = f(*args, **kwargs)

@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from .._checks import FloatArray, ForeignArray, as_real, fast_floats, raise_where
+from . import _kernels
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -249,7 +250,9 @@ BLOCK = 8192
 
 
 def blockwise(
-    trails: tuple[int | None, ...], generic: Callable[..., Any] | None = None
+    trails: tuple[int | None, ...],
+    generic: Callable[..., Any] | None = None,
+    kernel: Callable[..., bool] | None = None,
 ) -> Callable[[_F], _F]:
     """Evaluate a batched function in blocks of :data:`BLOCK` poses along one batch axis.
 
@@ -265,6 +268,9 @@ def blockwise(
     as :func:`dispatch` sends them (one wrapper instead of two on the NumPy path): the
     NumPy path runs first and an input adapter stops it with
     :class:`~posekit._checks.ForeignArray`, so NumPy calls pay no type test.
+    With ``kernel`` (a test of the arguments, such as :func:`same_batch`), a batch that
+    passes it and takes the compiled kernels (:func:`_kernels.takes`) goes whole to ``f``,
+    which hands it to its kernel.
     """
 
     def decorate(f: _F) -> _F:
@@ -276,6 +282,8 @@ def blockwise(
             try:
                 x = args[ref] if len(args) > ref else None
                 if type(x) is not np.ndarray or x.ndim != lead or len(x) <= 2 * BLOCK:
+                    return f(*args, **kwargs)
+                if kernel is not None and _kernels.takes(x) and kernel(*args, **kwargs):
                     return f(*args, **kwargs)
                 return _blocked(f, trails, args, kwargs, len(x))
             except ForeignArray as exc:
@@ -331,6 +339,23 @@ def _elsewhere(
     if trails is not None:
         return generic_blocks(generic, xp, args, kwargs, trails)
     return generic(xp, *args, **kwargs)
+
+
+def any_args(*args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for functions whose kernel takes any call."""
+    return True
+
+
+def float64_args(*args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for kernels used on float64 only (the Euler
+    angles: on float32, NumPy's vectorised trigonometry is as fast)."""
+    return any(type(a) is np.ndarray and a.dtype == F64 for a in args)
+
+
+def same_batch(a: Any, b: Any, *args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for two arrays with one batch shape and
+    dtype (the kernels do not broadcast)."""
+    return type(b) is np.ndarray and b.dtype == a.dtype and b.shape[:-1] == a.shape[:-1]
 
 
 def _by_blocks(f: Any, args: tuple[Any, ...], split: list[bool], n: int, kwargs: Any) -> Any:

@@ -1,0 +1,255 @@
+"""Compiled kernels (numba) for the NumPy batch paths: when a batch takes them, and the
+calls (:mod:`posekit.core._kernel_source` generates and compiles them from the formulas).
+
+Kernels run only on a NumPy array of float64 or float32 (the Euler angles: float64, as
+NumPy's vectorised float32 trigonometry is as fast) with at least :data:`THRESHOLD` poses,
+and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
+at the first such call. Environment: ``POSEKIT_KERNELS=off`` disables them,
+``POSEKIT_KERNELS=always`` uses them from one pose on and requires numba (the test suite's
+second run). Value checks: a kernel reports how many poses fail (not finite, not a
+rotation, a quaternion of unsafe norm); if any does, the caller runs the NumPy path, which
+raises the error it always raises (or handles the rare case, such as a rescaled norm).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+#: Poses from which a batch takes a compiled kernel. A kernel beats the NumPy path from
+#: about 100 poses on, but the first one in a process costs numba's import and the cache's
+#: load (about 0.8 s; 1-2 s more when it compiles): only batches this large pay that.
+THRESHOLD = 2048
+#: Poses from which the kernel's loop runs on numba's threads (``numba.set_num_threads``);
+#: measured on 2 shared cores, threads paid nowhere below this and little above.
+PARALLEL = 1_000_000
+
+_STATE: dict[str, Any] = {}
+
+
+def mode() -> str:
+    """``POSEKIT_KERNELS``: ``"auto"`` (default), ``"always"`` or ``"off"``."""
+    import os
+
+    m = os.environ.get("POSEKIT_KERNELS", "auto").strip().lower()
+    return m if m in ("always", "off") else "auto"
+
+
+def available() -> bool:
+    """Whether numba can be imported (looked up once, without importing it)."""
+    found = _STATE.get("found")
+    if found is None:
+        import importlib.util
+
+        found = _STATE["found"] = importlib.util.find_spec("numba") is not None
+    return bool(found)
+
+
+def wanted(n: int) -> bool:
+    """Whether a batch of ``n`` poses takes the compiled kernels."""
+    m = mode()
+    if m == "off":
+        return False
+    if m == "always":
+        if not available():
+            raise ImportError(
+                "POSEKIT_KERNELS=always needs numba: pip install 'posekit[fast]' "
+                "(or unset POSEKIT_KERNELS)"
+            )
+        return n >= 1
+    return n >= THRESHOLD and available()
+
+
+#: The dtypes the kernels are compiled for.
+DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
+
+
+def takes(x: object) -> bool:
+    """Whether the batch ``x`` (the first array argument of a blocked batch function,
+    flat: ``(N, ...)``) goes whole to a kernel rather than in blocks."""
+    return type(x) is np.ndarray and x.dtype in DTYPES and wanted(len(x))
+
+
+def _flat(x: object, trailing: tuple[int, ...]) -> Any:
+    """``x`` as ``(N, *trailing)`` if it is an ndarray of a kernel dtype and N takes the
+    kernels, else None."""
+    if type(x) is not np.ndarray or x.dtype not in DTYPES:
+        return None
+    k = len(trailing)
+    if x.ndim <= k or x.shape[x.ndim - k :] != trailing:
+        return None
+    n = math.prod(x.shape[: x.ndim - k])
+    return x.reshape(n, *trailing) if wanted(n) else None
+
+
+def r2q(R: object, check: object, atol: object) -> Any:
+    """:func:`~posekit.r2q` of a batch by the kernel, or None (then the NumPy path runs)."""
+    a = _flat(R, (3, 3))
+    if a is None:
+        a = _flat(R, (4, 4))
+    if a is None or type(check) is not bool:
+        return None
+    from .rotations import default_atol
+
+    try:
+        tol = default_atol(a, atol)
+    except (TypeError, ValueError):
+        return None
+    out = np.empty((len(a), 4), a.dtype)
+    if run("r2q", len(a), a, out, tol, check):
+        return None
+    return out.reshape(*R.shape[:-2], 4)  # type: ignore[attr-defined]
+
+
+#: The range of ``|q|²`` the kernels take as it is (the NumPy path rescales outside it).
+_SAFE = {np.dtype(np.float64): (1e-280, 1e280), np.dtype(np.float32): (1e-30, 1e30)}
+
+
+def q2r(q: object) -> Any:
+    """:func:`~posekit.q2r` of a batch by the kernel, or None."""
+    a = _flat(q, (4,))
+    if a is None:
+        return None
+    out = np.empty((len(a), 3, 3), a.dtype)
+    if run("q2r", len(a), a, out, *_SAFE[a.dtype]):
+        return None
+    return out.reshape(*q.shape[:-1], 3, 3)  # type: ignore[attr-defined]
+
+
+def _pair(x: object, y: object, tx: tuple[int, ...], ty: tuple[int, ...]) -> Any:
+    """Two arrays with the same batch shape and dtype, flat, or None."""
+    if type(x) is not np.ndarray or type(y) is not np.ndarray or x.dtype != y.dtype:
+        return None
+    if x.shape[: x.ndim - len(tx)] != y.shape[: y.ndim - len(ty)]:
+        return None
+    a, b = _flat(x, tx), _flat(y, ty)
+    return None if a is None or b is None else (a, b)
+
+
+def qqmul(q1: object, q2: object) -> Any:
+    """:func:`~posekit.qqmul` of two batches of one shape by the kernel, or None."""
+    ab = _pair(q1, q2, (4,), (4,))
+    if ab is None:
+        return None
+    out = np.empty((len(ab[0]), 4), ab[0].dtype)
+    if run("qqmul", len(out), *ab, out):
+        return None
+    return out.reshape(q1.shape)  # type: ignore[attr-defined]
+
+
+def qvmul(q: object, v: object) -> Any:
+    """:func:`~posekit.qvmul` of two batches of one shape by the kernel, or None."""
+    ab = _pair(q, v, (4,), (3,))
+    if ab is None:
+        return None
+    out = np.empty((len(ab[0]), 3), ab[0].dtype)
+    if run("qvmul", len(out), *ab, out, *_SAFE[ab[0].dtype]):
+        return None
+    return out.reshape(v.shape)  # type: ignore[attr-defined]
+
+
+def _seq(p: Any) -> str:
+    """The intrinsic sequence of the Euler plan ``p`` (an extrinsic one's is reversed)."""
+    names = _STATE.get("plans")
+    if names is None:
+        from ._kernel_source import _plans
+
+        names = _STATE["plans"] = {(v.read, v.third, v.proper): k for k, v in _plans().items()}
+    return str(names[p.read, p.third, p.proper])
+
+
+def euler_matrix(p: Any, args: tuple[object, ...], unit: object, order: tuple[int, ...]) -> Any:
+    """``p.matrix`` of the angles ``args`` (one ``(..., 3)`` array, taken in ``order``) in
+    ``unit`` by the kernel, as ``(..., 3, 3)``, or None."""
+    a = _flat(args[0], (3,)) if len(args) == 1 else None
+    if a is None or a.dtype != DTYPES[0]:  # float32: NumPy's vectorised trigonometry
+        return None
+    from .._checks import unit_factor
+
+    try:
+        f = unit_factor(unit)
+    except ValueError:
+        return None
+    out = np.empty((len(a), 3, 3), a.dtype)
+    if run(f"mat_{_seq(p)}", len(a), a, out, f, *order):
+        return None
+    return out.reshape(*args[0].shape[:-1], 3, 3)  # type: ignore[attr-defined]
+
+
+def euler_angles(
+    p: Any,
+    R: object,
+    zero_last: bool,
+    order: tuple[int, ...],
+    unit: object,
+    checks: Any,
+    flip: bool = False,
+) -> Any:
+    """``p.extract`` of the rotations ``R`` by the kernel, angles in ``order`` and ``unit``
+    as ``(..., 3)``, or None; ``checks`` is ``(check, atol)``; ``flip`` (ZYZ only) gives
+    the other solution (:func:`~posekit.core.euler.zyz_flip`)."""
+    check, atol = checks
+    a = _flat(R, (3, 3))
+    if a is None:
+        a = _flat(R, (4, 4))
+    if a is None or a.dtype != DTYPES[0] or type(check) is not bool or type(flip) is not bool:
+        return None
+    from .._checks import unit_factor
+    from .euler import lock_tol
+    from .rotations import default_atol
+
+    try:
+        tol, g = default_atol(a, atol), 1.0 / unit_factor(unit)
+    except (TypeError, ValueError):
+        return None
+    out = np.empty((len(a), 3), a.dtype)
+    args = (a, out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
+    if run(f"ang_{_seq(p)}", len(a), *args):
+        return None
+    return out.reshape(*R.shape[:-2], 3)  # type: ignore[attr-defined]
+
+
+def trinv(T: object) -> Any:
+    """:func:`~posekit.trinv` of a batch by the kernel, or None."""
+    a = _flat(T, (4, 4))
+    if a is None:
+        return None
+    out = np.empty_like(a)
+    if run("trinv", len(a), a, out):
+        return None
+    return out.reshape(T.shape)  # type: ignore[attr-defined]
+
+
+def compose(a: Any, b: Any) -> Any:
+    """``a @ b`` of two batches of rigid transforms ``(..., 4, 4)`` of one shape and dtype
+    (the classes' ``SE3 * SE3``) by the kernel, or None. The values are not checked (the
+    classes hold valid poses). Only from :data:`THRESHOLD` poses, also under
+    ``POSEKIT_KERNELS=always``: the product then differs from NumPy's ``a @ b`` by rounding
+    (a few ulp), and smaller batches stay equal to it."""
+    if type(a) is not np.ndarray or a.ndim < 3 or math.prod(a.shape[:-2]) < THRESHOLD:
+        return None
+    ab = _pair(a, b, (4, 4), (4, 4))
+    if ab is None or a.shape != b.shape:
+        return None
+    out = np.empty_like(ab[0])
+    run("compose", len(out), *ab, out)
+    return out.reshape(a.shape)
+
+
+def run(name: str, n: int, *args: Any) -> int:
+    """Run kernel ``name`` over ``n`` poses (serial or threaded); the count of bad poses."""
+    module = _module(args[0].dtype.itemsize == 4)
+    loop = getattr(module, f"{name}_{'p' if n >= PARALLEL else 's'}")
+    return int(loop(*args))
+
+
+def _module(f32: bool) -> Any:
+    key = "f32" if f32 else "f64"
+    mod = _STATE.get(key)
+    if mod is None:
+        from . import _kernel_source as ks
+
+        mod = _STATE[key] = ks.load(ks.source("np.float32" if f32 else "float"))
+    return mod
