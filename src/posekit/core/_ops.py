@@ -351,7 +351,8 @@ def foreign(args: Sequence[Any]) -> Any:
     arrays or alone) give :data:`LAZY`: the caller maps its NumPy function over the blocks
     with :func:`lazy`.
     """
-    if any(_library(a) == "dask" for a in args):
+    # numbers and flags are skipped first: torch.compile cannot read a builtin type's module
+    if any(type(a) not in _NATIVE and _library(a) == "dask" for a in args):
         return _lazy_or_mix(args)
     arrays = [
         a

@@ -659,7 +659,7 @@ def _x_trnorm(xp: Any, R: object) -> Any:
         sv[..., 1] <= 1e-12 * sv[..., 0],
         "R: a matrix has rank below 2; it has no unique nearest rotation",
     )
-    d = xp.sign(xp.linalg.det(mm(u, vt)))
+    d = ops.where(xp.linalg.det(mm(u, vt)) < 0.0, -1.0, 1.0)  # ±1 (xp.sign breaks torch.compile)
     u = xp.concat([u[..., :, :2], u[..., :, 2:] * d[..., None, None]], axis=-1)
     sv = xp.concat([sv[..., :2], sv[..., 2:] * d[..., None]], axis=-1)
     q = mm(u, vt)
