@@ -21,10 +21,11 @@ array libraries
     not supported. Under ``jax.jit`` and ``torch.compile`` the constructors' value checks
     follow the core's rule (:mod:`posekit._checks`): NaN in the offending poses.
 JAX pytrees
-    Every class is a JAX pytree (one leaf, the array), registered the first time a
-    non-NumPy array is wrapped or at import when JAX is already imported (posekit never
-    imports JAX itself), so objects pass through ``jax.jit``, ``jax.vmap`` and
-    ``jax.grad``; :func:`register_pytrees` registers them explicitly.
+    Every class is a JAX pytree (one leaf, the array), registered when JAX is imported,
+    before or after posekit (an import hook, :class:`_JaxImport`, waits for it; posekit
+    never imports JAX itself), so objects pass through ``jax.jit``, ``jax.vmap`` and
+    ``jax.grad`` whatever arrays they hold; :func:`register_pytrees` registers them
+    explicitly.
 no maths here
     A method validates its arguments, calls a function of :mod:`posekit.core` and wraps
     the result. Composition is the core's convention itself, the matrix product ``A @ B``.
@@ -232,10 +233,10 @@ def _tree_util() -> Any:
 def register_pytrees() -> None:
     """Register every pose class as a JAX pytree (once; imports ``jax.tree_util``).
 
-    Called automatically the first time a non-NumPy array is wrapped while JAX is
-    imported, and at the definition of the classes when JAX was imported before posekit;
-    call it yourself to pass objects built from NumPy arrays to a ``jax`` transform before
-    any JAX array has been wrapped.
+    Called automatically: at the definition of the classes when JAX was imported before
+    posekit, else as soon as ``import jax`` has run (an import hook), and the first time
+    a non-NumPy array is wrapped while JAX is imported (should the hook have been removed
+    from ``sys.meta_path``).
 
     Examples
     --------
@@ -246,8 +247,47 @@ def register_pytrees() -> None:
         return
     tree_util = _tree_util()
     _PYTREES["done"] = True
+    _unhook()
     for cls in _CLASSES:
         _register(tree_util, cls)
+
+
+class _JaxImport:
+    """A one-shot import hook: when ``jax`` is imported after posekit, the pytrees are
+    registered as soon as its module has run, so objects built from NumPy arrays (before
+    or after that import) pass through JAX transforms. Costs one call per later import of
+    a top-level module until then, and nothing on any pose operation."""
+
+    def find_spec(self, name: str, path: Any = None, target: Any = None) -> Any:
+        if name != "jax":
+            return None
+        import importlib.util
+
+        _unhook()  # before the lookup below, which runs the finders again
+        spec = importlib.util.find_spec(name)
+        loader = getattr(spec, "loader", None)
+        run = getattr(loader, "exec_module", None)
+        if run is None:
+            return spec
+
+        def exec_module(module: Any) -> None:
+            run(module)
+            register_pytrees()
+
+        loader.exec_module = exec_module  # type: ignore[union-attr]
+        return spec
+
+
+_HOOK = _JaxImport()
+
+
+def _unhook() -> None:
+    if _HOOK in sys.meta_path:
+        sys.meta_path.remove(_HOOK)
+
+
+if "jax" not in sys.modules:  # else the classes register as they are defined
+    sys.meta_path.insert(0, _HOOK)
 
 
 def batch_broadcast(a: Any, b: Any, k: int, what: str, sa: Any, sb: Any) -> None:
