@@ -369,16 +369,47 @@ def test_import_does_not_import_jax() -> None:
     assert out.stdout.strip() == "False False", out.stderr
 
 
-def test_pytrees_registered_when_jax_came_first() -> None:
-    """With jax imported before posekit, NumPy-built objects cross ``jax.jit`` at once."""
+_ORDER_CODE = """
+import sys
+if sys.argv[1] == "jax-first":
+    import jax
+import posekit as pk
+before = pk.SO3.Rx(0.3)  # NumPy-backed, and made before jax in the other order
+if sys.argv[1] != "jax-first":
+    import jax
+leaves, _ = jax.tree_util.tree_flatten(pk.SE3())
+assert len(leaves) == 1 and leaves[0].shape == (4, 4), leaves
+assert len(jax.tree_util.tree_leaves(before)) == 1
+print(type(jax.jit(lambda T: T.inv())(pk.SE3.Tx(1.0))).__name__)
+print(type(jax.jit(lambda R: R * R)(before)).__name__)
+"""
+
+
+@pytest.mark.parametrize("order", ["jax-first", "posekit-first"])
+def test_pytrees_registered_in_either_import_order(order: str) -> None:
+    """Whether jax is imported before or after posekit, NumPy-built objects (made before
+    or after ``import jax``) are pytrees and cross ``jax.jit``, no JAX array wrapped yet."""
     pytest.importorskip("jax", reason="jax not installed")
+    cmd = [sys.executable, "-c", _ORDER_CODE, order]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    assert out.stdout.split() == ["SE3", "SO3"], out.stderr
+
+
+def test_import_hook_leaves_other_imports_alone() -> None:
+    """Until jax is imported the hook sits in ``sys.meta_path`` and answers nothing else;
+    it leaves once jax is imported, and a missing jax is still a ``ModuleNotFoundError``."""
+    from posekit import _pose
+
+    assert _pose._HOOK.find_spec("numpy") is None
     code = (
-        "import jax, posekit as pk\n"
-        "T = pk.SE3.Tx(1.0)\n"
-        "print(type(jax.jit(lambda T: T.inv())(T)).__name__)"
+        "import sys, posekit._pose as p\n"
+        "print(p._HOOK in sys.meta_path)\n"
+        "sys.path = [x for x in sys.path if 'packages' not in x]  # no jax to find\n"
+        "try:\n    import jax\nexcept ModuleNotFoundError:\n    print('missing')\n"
+        "print(p._HOOK in sys.meta_path, p._PYTREES['done'])\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert out.stdout.strip() == "SE3", out.stderr
+    assert out.stdout.split() == ["True", "missing", "False", "False"], out.stderr
 
 
 @pytest.mark.parametrize("cls", [SO3, SE3, Quaternion, UnitQuaternion, Twist3])
@@ -505,3 +536,63 @@ def test_torch_float32_gradients_are_finite() -> None:
         assert x.grad is not None
         assert x.grad.dtype == torch.float32
         assert bool(torch.isfinite(x.grad).all())
+
+
+# -- constructors from angles follow their argument's library ------------------------------
+
+
+def _built(a: Any, v: Any, o: Any, t: Any) -> dict[str, Any]:
+    """Every angle- or vector-taking constructor, from arrays of one library."""
+    return {
+        "SO3.Rx": SO3.Rx(a).A,
+        "SO3.Ry-deg": SO3.Ry(a, unit="deg").A,
+        "SO3.Rz": SO3.Rz(a).A,
+        "SO3.RPY": SO3.RPY(a, 0.2, a).A,
+        "SO3.RPY-zyx": SO3.RPY(t, order="zyx").A,
+        "SO3.Eul": SO3.Eul(a, a, 0.1).A,
+        "SO3.Euler": SO3.Euler("zxz", t).A,
+        "SO3.AngVec": SO3.AngVec(a, v).A,
+        "SO3.OA": SO3.OA(o, v).A,
+        "SE3.Rx": SE3.Rx(a).A,
+        "SE3.RPY": SE3.RPY(t).A,
+        "SE3.OA": SE3.OA(o, v).A,
+        "SE3.Tx": SE3.Tx(a).A,
+        "SE3.Ty": SE3.Ty(a).A,
+        "SE3.Tz": SE3.Tz(a).A,
+        "SE3.Trans(x,y,z)": SE3.Trans(a, 1.0, a).A,
+        "SE3.Trans(t)": SE3.Trans(t).A,
+        "UQ.Rx": UnitQuaternion.Rx(a).A,
+        "UQ.RPY": UnitQuaternion.RPY(t).A,
+        "UQ.AngVec": UnitQuaternion.AngVec(a, v).A,
+        "UQ.OA": UnitQuaternion.OA(o, v).A,
+    }
+
+
+def test_angle_constructors_follow_the_argument(lib: Lib) -> None:
+    """``SO3.Rx(angle)``, ``SE3.Trans(t)``, ``UnitQuaternion.OA(o, a)`` ... hold the
+    argument's kind of array and dtype (under ``jax.jit`` too), with NumPy's values."""
+    args = (np.array(0.3), np.array([0.3, -1.0, 2.0]), np.array([0.0, 1.0, 0.5]), POINTS[1])
+    expected = _built(*args)
+    got = lib.run(_built, *(lib.asarray(x) for x in args))
+    tol = 2e-6 if lib.f32 else 1e-14
+    for k, e in expected.items():
+        g = lib.numpy(got[k])
+        assert g.dtype == (np.float32 if lib.f32 else np.float64), (k, g.dtype)
+        assert np.allclose(g, e, atol=tol, rtol=0.0), k
+
+
+def test_angle_constructors_carry_gradients() -> None:
+    """``SO3.Rx(torch.tensor(0.3, requires_grad=True))`` keeps the graph: the gradient of
+    a rotated point is the closed form; ``SE3.Trans(t)`` passes ``t``'s gradient on."""
+    torch = _make("torch-f64").xp
+    a = torch.tensor(0.3, dtype=torch.float64, requires_grad=True)
+    p = torch.tensor([0.0, 1.0, 2.0], dtype=torch.float64)
+    (SO3.Rx(a) * p)[2].backward()  # z' = sin(a) y + cos(a) z
+    assert a.grad is not None
+    assert np.isclose(float(a.grad), np.cos(0.3) - 2.0 * np.sin(0.3), rtol=1e-15)
+    t = torch.tensor([1.0, 2.0, 3.0], dtype=torch.float64, requires_grad=True)
+    (SE3.Trans(t) * p).sum().backward()
+    assert t.grad is not None
+    assert torch.equal(t.grad, torch.ones(3, dtype=torch.float64))
+    with pytest.raises(ValueError, match=r"t: expected shape \(\.\.\., 3\), got shape \(4, 4\)"):
+        SE3.Trans(torch.eye(4, dtype=torch.float64))

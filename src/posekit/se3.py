@@ -253,7 +253,13 @@ class SE3(MatrixPose):
         True
         """
         if len(args) == 1:
-            return cls._wrap(transl(as_shaped(args[0], "t", (3,))))
+            t = args[0]
+            if eager_other(t) is None:
+                t = as_shaped(t, "t", (3,))
+            elif tuple(t.shape[-1:]) != (3,):  # type: ignore[attr-defined]
+                shape = tuple(t.shape)  # type: ignore[attr-defined]
+                raise ValueError(f"t: expected shape (..., 3), got shape {shape}")
+            return cls._wrap(transl(t))
         return cls._wrap(transl(*args))
 
     @classmethod
