@@ -170,3 +170,15 @@ def test_traced_check_false_skips_the_check() -> None:
     got = g(bad)
     assert bool(torch.isfinite(got).all())
     torch.testing.assert_close(got, pk.r2q(bad, check=False), atol=1e-12, rtol=0.0)
+
+
+@pytest.mark.parametrize("name", ["trlog-se3", "trinterp"])  # the three checks with a tolerance
+def test_dynamic_shapes(name: str) -> None:
+    """``dynamic=True`` (symbolic shapes, and numbers Dynamo may hold as symbols: the
+    checked readers' messages must not format a symbolic tolerance): one graph for two
+    batch sizes, the eager values."""
+    f, arrays = CASES[name]
+    g = torch.compile(f, backend="eager", fullgraph=True, dynamic=True)
+    for n in (N, 2):
+        xs = [x[:n] for x in _tensors(arrays, torch.float64, single=False, grad=False)]
+        _check_values(g(*xs), f(*xs), torch.float64)

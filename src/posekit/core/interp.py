@@ -49,7 +49,14 @@ from .quaternions import (
     shepperd_select,
     unit_quaternion,
 )
-from .rotations import check_poses, generic_rotation_in, generic_tol, hom_entries, single_pose_ok
+from .rotations import (
+    check_poses,
+    generic_rotation_in,
+    generic_tol,
+    hom_entries,
+    single_pose_ok,
+    tol_text,
+)
 
 __all__ = ["qslerp", "trinterp"]
 
@@ -207,7 +214,10 @@ def _x_pose(xp: Any, T: object, name: str) -> tuple[list[Any], GenericOps, Any]:
         dev = [ops.abs(a[..., 3, k] - (0.0, 0.0, 0.0, 1.0)[k]) for k in range(4)]
         worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
         tol = generic_tol(ops, None)
-        ops.refuse(worst > tol, f"{name}: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+        ops.refuse(
+            worst > tol,
+            f"{name}: expected a bottom row (0, 0, 0, 1) to within {tol_text(ops, tol)}",
+        )
     return r, ops, a
 
 

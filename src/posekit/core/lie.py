@@ -73,6 +73,7 @@ from .rotations import (
     skew,
     skew_entries,
     skewa,
+    tol_text,
 )
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
@@ -358,7 +359,9 @@ def _x_trlog(
             dev = [ops.abs(a[..., 3, k] - one[k]) for k in range(4)]
             worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
             tol = generic_tol(ops, atol)
-            ops.refuse(worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+            ops.refuse(
+                worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol_text(ops, tol)}"
+            )
         v = _vmul(w, [a[..., k, 3] for k in range(3)], -0.5, _d(theta, ops))
         x, y, z = w
         if twist:

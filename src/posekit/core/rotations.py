@@ -492,6 +492,13 @@ def generic_tol(ops: GenericOps, atol: object) -> float:
     return 1e-4 if ops.xp.finfo(ops.dtype).bits == 32 else ATOL64
 
 
+def tol_text(ops: GenericOps, tol: float) -> str:
+    """``tol`` for an error message; under tracing (where the message is never shown, and
+    ``torch.compile`` with dynamic shapes may hold ``tol`` as a symbol it cannot format)
+    just ``"atol"``."""
+    return "atol" if ops.traced else f"{tol:g}"
+
+
 def generic_rotation_in(
     xp: Any, R: object, name: str, check: object, atol: object
 ) -> tuple[list[Any], GenericOps, Any]:
@@ -512,7 +519,7 @@ def generic_rotation_in(
         what = "a rotation matrix" if shape[-1] == 3 else "a rigid transform with a rotation part"
         ops.refuse(
             ~((err <= tol) & (det > 0.0)),
-            f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)",
+            f"{name}: expected {what} (|RᵀR - I| <= {tol_text(ops, tol)} elementwise, det R > 0)",
         )
     return e, ops, a
 
