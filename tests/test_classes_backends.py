@@ -596,3 +596,29 @@ def test_angle_constructors_carry_gradients() -> None:
     assert torch.equal(t.grad, torch.ones(3, dtype=torch.float64))
     with pytest.raises(ValueError, match=r"t: expected shape \(\.\.\., 3\), got shape \(4, 4\)"):
         SE3.Trans(torch.eye(4, dtype=torch.float64))
+
+
+@pytest.mark.parametrize("cls", [SO3, SE3, Quaternion, UnitQuaternion, Twist3])
+def test_identity_like(lib: Lib, cls: Any) -> None:
+    """``identity(shape, like=x)`` is the NumPy identity in ``x``'s library and dtype (an
+    array or a pose object; under ``jax.jit`` too)."""
+    ref = lib.asarray(np.zeros(2))
+    got = lib.run(lambda x: cls.identity((2, 1), like=x).A, ref)
+    assert np.array_equal(lib.numpy(got), cls.identity((2, 1)).A)
+    assert np.array_equal(lib.numpy(cls.identity(like=SO3(lib.asarray(np.eye(3)))).A), cls().A)
+
+
+@pytest.mark.parametrize("cls", [SO3, SE3, UnitQuaternion])
+def test_rand_like(eager: Lib, cls: Any) -> None:
+    """``Rand(shape, rng=..., like=x)``: the same draws as on NumPy, in ``x``'s library."""
+    got = cls.Rand(3, rng=5, like=eager.asarray(np.zeros(1))).A
+    tol = 1e-7 if eager.f32 else 0.0
+    assert np.allclose(eager.numpy(got), cls.Rand(3, rng=5).A, atol=tol, rtol=0.0)
+
+
+@pytest.mark.parametrize("bad", [np.zeros(2, dtype=int), 3.0, "x", [0.0]])
+def test_like_refuses_what_is_not_a_float_array(bad: Any) -> None:
+    with pytest.raises(TypeError, match="like: expected an array of real floating dtype, got"):
+        SO3.identity(like=bad)
+    with pytest.raises(TypeError, match="like: expected an array of real floating dtype"):
+        SE3.Rand(like=bad)

@@ -184,6 +184,25 @@ def like(x: object, ref: Any) -> Any:
     return eager_foreign((ref,)).asarray(x, dtype=ref.dtype, device=device(ref))
 
 
+def made_like(a: FloatArray, ref: object) -> Any:
+    """The new NumPy array ``a`` in the library, dtype and device of ``ref`` (an array of
+    real floating dtype, or a pose object, whose array is taken); ``a`` for None.
+
+    Raises ``TypeError`` naming ``like`` for anything else."""
+    if ref is None:
+        return a
+    if isinstance(ref, Batched):
+        ref = ref._data
+    kind = getattr(ref, "dtype", None)
+    if type(ref) is _ND and np.issubdtype(kind, np.floating):
+        return a.astype(kind, copy=False)
+    xp = eager_foreign((ref,)) if type(ref) is not _ND and hasattr(ref, "shape") else None
+    if xp is None or not xp.isdtype(kind, "real floating"):
+        got = describe(ref) + ("" if kind is None else f" of dtype {kind}")
+        raise TypeError(f"like: expected an array of real floating dtype, got {got}")
+    return like(a, ref)
+
+
 def host(a: Any) -> FloatArray | None:
     """The values of ``a`` as a NumPy array, for text; None when they are unknown (traced)."""
     if type(a) is _ND:
@@ -442,12 +461,15 @@ class Batched:
         return cls._wrap(out)
 
     @classmethod
-    def identity(cls: type[_B], shape: int | tuple[int, ...] = ()) -> _B:
+    def identity(cls: type[_B], shape: int | tuple[int, ...] = (), *, like: object = None) -> _B:
         """The identity element, repeated over the batch shape ``shape``.
 
         Parameters
         ----------
         shape : int or tuple of int
+        like : array or pose object, optional
+            Build the array in this array's library, dtype and device (a torch tensor, a
+            JAX array, a NumPy float32 array, ...); NumPy float64 by default.
 
         Returns
         -------
@@ -459,7 +481,8 @@ class Batched:
         >>> SO3.identity(3).shape, SO3.identity() == SO3()
         ((3,), True)
         """
-        return cls._wrap(np.broadcast_to(cls._unit, (*batch_shape(shape), *cls._trail)).copy())
+        unit = np.broadcast_to(cls._unit, (*batch_shape(shape), *cls._trail)).copy()
+        return cls._wrap(made_like(unit, like))
 
     # -- comparison ---------------------------------------------------------------------
 

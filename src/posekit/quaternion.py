@@ -28,6 +28,7 @@ from ._checks import FloatArray, as_shaped, describe, unit_factor
 from ._pose import (
     Batched,
     check_flag,
+    made_like,
     scipy_rotation,
 )
 from ._quaternion import Quaternion, check_unit, foreign_unit, quaternion_data, real_number
@@ -157,13 +158,18 @@ class UnitQuaternion(Quaternion, Rotations):
         return q2r(self._data)
 
     @classmethod
-    def Rand(cls, shape: int | tuple[int, ...] = (), *, rng: object = None) -> UnitQuaternion:
+    def Rand(
+        cls, shape: int | tuple[int, ...] = (), *, rng: object = None, like: object = None
+    ) -> UnitQuaternion:
         """Uniformly distributed random rotations, ``s >= 0`` (:func:`~posekit.rand_q`).
 
         Parameters
         ----------
         shape : int or tuple of int
         rng : numpy.random.Generator, int or None
+        like : array or pose object, optional
+            Return the array in this array's library, dtype and device (drawn by NumPy
+            from ``rng`` all the same); NumPy float64 by default.
 
         Returns
         -------
@@ -175,7 +181,7 @@ class UnitQuaternion(Quaternion, Rotations):
         >>> UnitQuaternion.Rand((2, 3), rng=0).shape
         (2, 3)
         """
-        return cls._wrap(rand_q(rng, shape))
+        return cls._wrap(made_like(rand_q(rng, shape), like))
 
     @classmethod
     def from_xyzw(

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, own, stacked
+from ._pose import Batched, check_flag, check_rotations, first_bad, made_like, own, stacked
 from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
@@ -268,6 +268,7 @@ class SE3(MatrixPose):
         shape: int | tuple[int, ...] = (),
         *,
         rng: object = None,
+        like: object = None,
         trange: Any = (-1.0, 1.0),
     ) -> SE3:
         """Random transforms: uniform rotations, translations in a box (:func:`~posekit.rand_tr`).
@@ -280,6 +281,9 @@ class SE3(MatrixPose):
             Source of randomness; an integer seeds a new Generator, None draws fresh entropy.
         trange : (float, float)
             Bounds of each translation component.
+        like : array or pose object, optional
+            Return the array in this array's library, dtype and device (drawn by NumPy
+            from ``rng`` all the same); NumPy float64 by default.
 
         Returns
         -------
@@ -292,7 +296,7 @@ class SE3(MatrixPose):
         >>> T.shape, bool(((T.t >= 0) & (T.t < 5)).all())
         ((2, 3), True)
         """
-        return cls._wrap(rand_tr(rng, shape, trange))
+        return cls._wrap(made_like(rand_tr(rng, shape, trange), like))
 
     # -- parts and operations -------------------------------------------------------------
 

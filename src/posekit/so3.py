@@ -33,6 +33,7 @@ from ._pose import (
     check_flag,
     check_rotations,
     is_scipy_rotation,
+    made_like,
     own,
     owned_copy,
     scipy_rotation,
@@ -556,7 +557,9 @@ class SO3(MatrixPose):
     # -- constructors and operations ------------------------------------------------------
 
     @classmethod
-    def Rand(cls, shape: int | tuple[int, ...] = (), *, rng: object = None) -> SO3:
+    def Rand(
+        cls, shape: int | tuple[int, ...] = (), *, rng: object = None, like: object = None
+    ) -> SO3:
         """Uniformly distributed random rotations (:func:`~posekit.rand_r`).
 
         Parameters
@@ -565,6 +568,9 @@ class SO3(MatrixPose):
             Batch shape.
         rng : numpy.random.Generator, int or None
             Source of randomness; an integer seeds a new Generator, None draws fresh entropy.
+        like : array or pose object, optional
+            Return the array in this array's library, dtype and device (drawn by NumPy
+            from ``rng`` all the same); NumPy float64 by default.
 
         Returns
         -------
@@ -577,7 +583,7 @@ class SO3(MatrixPose):
         >>> SO3.Rand(1000, rng=np.random.default_rng(0)).shape
         (1000,)
         """
-        return cls._wrap(rand_r(rng, shape))
+        return cls._wrap(made_like(rand_r(rng, shape), like))
 
     def inv(self) -> SO3:
         """The inverse rotations, ``R⁻¹ = Rᵀ``.
