@@ -11,15 +11,19 @@ PAGE = Path(__file__).resolve().parents[1] / "docs" / "backends.md"
 BLOCKS = re.findall(r"```python\n(.*?)```", PAGE.read_text(encoding="utf-8"), re.S)
 
 
-def test_the_page_has_one_block_per_library() -> None:
+def test_the_page_has_its_blocks() -> None:
     assert [b.split("\n", 1)[0] for b in BLOCKS] == [
+        "import torch",
         "import torch",
         "import jax",
         "import dask.array as da",
     ]
 
 
-@pytest.mark.parametrize("block", BLOCKS, ids=["torch", "jax", "dask"])
+# torch.compile: Dynamo's note on array-api-compat's caches, inductor's own deprecations
+@pytest.mark.filterwarnings("ignore:Dynamo detected a call to a `functools.lru_cache`")
+@pytest.mark.filterwarnings("ignore::DeprecationWarning:torch")
+@pytest.mark.parametrize("block", BLOCKS, ids=["torch", "torch-compile", "jax", "dask"])
 def test_block_runs(block: str) -> None:
     pytest.importorskip(block.split("\n", 1)[0].split()[1].split(".")[0])
     pytest.importorskip("array_api_compat")
