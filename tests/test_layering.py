@@ -55,6 +55,7 @@ THIRD_PARTY_OK = {
     "collections",
     "math",
     "functools",
+    "contextlib",  # loaded by NumPy already
     "operator",
     "sys",
 }

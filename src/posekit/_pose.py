@@ -21,10 +21,11 @@ array libraries
     not supported. Under ``jax.jit`` and ``torch.compile`` the constructors' value checks
     follow the core's rule (:mod:`posekit._checks`): NaN in the offending poses.
 JAX pytrees
-    Every class is a JAX pytree (one leaf, the array), registered the first time a
-    non-NumPy array is wrapped or at import when JAX is already imported (posekit never
-    imports JAX itself), so objects pass through ``jax.jit``, ``jax.vmap`` and
-    ``jax.grad``; :func:`register_pytrees` registers them explicitly.
+    Every class is a JAX pytree (one leaf, the array), registered when JAX is imported,
+    before or after posekit (an import hook, :class:`_JaxImport`, waits for it; posekit
+    never imports JAX itself), so objects pass through ``jax.jit``, ``jax.vmap`` and
+    ``jax.grad`` whatever arrays they hold; :func:`register_pytrees` registers them
+    explicitly.
 no maths here
     A method validates its arguments, calls a function of :mod:`posekit.core` and wraps
     the result. Composition is the core's convention itself, the matrix product ``A @ B``.
@@ -183,6 +184,25 @@ def like(x: object, ref: Any) -> Any:
     return eager_foreign((ref,)).asarray(x, dtype=ref.dtype, device=device(ref))
 
 
+def made_like(a: FloatArray, ref: object) -> Any:
+    """The new NumPy array ``a`` in the library, dtype and device of ``ref`` (an array of
+    real floating dtype, or a pose object, whose array is taken); ``a`` for None.
+
+    Raises ``TypeError`` naming ``like`` for anything else."""
+    if ref is None:
+        return a
+    if isinstance(ref, Batched):
+        ref = ref._data
+    kind = getattr(ref, "dtype", None)
+    if type(ref) is _ND and np.issubdtype(kind, np.floating):
+        return a.astype(kind, copy=False)
+    xp = eager_foreign((ref,)) if type(ref) is not _ND and hasattr(ref, "shape") else None
+    if xp is None or not xp.isdtype(kind, "real floating"):
+        got = describe(ref) + ("" if kind is None else f" of dtype {kind}")
+        raise TypeError(f"like: expected an array of real floating dtype, got {got}")
+    return like(a, ref)
+
+
 def host(a: Any) -> FloatArray | None:
     """The values of ``a`` as a NumPy array, for text; None when they are unknown (traced)."""
     if type(a) is _ND:
@@ -232,10 +252,10 @@ def _tree_util() -> Any:
 def register_pytrees() -> None:
     """Register every pose class as a JAX pytree (once; imports ``jax.tree_util``).
 
-    Called automatically the first time a non-NumPy array is wrapped while JAX is
-    imported, and at the definition of the classes when JAX was imported before posekit;
-    call it yourself to pass objects built from NumPy arrays to a ``jax`` transform before
-    any JAX array has been wrapped.
+    Called automatically: at the definition of the classes when JAX was imported before
+    posekit, else as soon as ``import jax`` has run (an import hook), and the first time
+    a non-NumPy array is wrapped while JAX is imported (should the hook have been removed
+    from ``sys.meta_path``).
 
     Examples
     --------
@@ -246,8 +266,47 @@ def register_pytrees() -> None:
         return
     tree_util = _tree_util()
     _PYTREES["done"] = True
+    _unhook()
     for cls in _CLASSES:
         _register(tree_util, cls)
+
+
+class _JaxImport:
+    """A one-shot import hook: when ``jax`` is imported after posekit, the pytrees are
+    registered as soon as its module has run, so objects built from NumPy arrays (before
+    or after that import) pass through JAX transforms. Costs one call per later import of
+    a top-level module until then, and nothing on any pose operation."""
+
+    def find_spec(self, name: str, path: Any = None, target: Any = None) -> Any:
+        if name != "jax":
+            return None
+        import importlib.util
+
+        _unhook()  # before the lookup below, which runs the finders again
+        spec = importlib.util.find_spec(name)
+        loader = getattr(spec, "loader", None)
+        run = getattr(loader, "exec_module", None)
+        if run is None:
+            return spec
+
+        def exec_module(module: Any) -> None:
+            run(module)
+            register_pytrees()
+
+        loader.exec_module = exec_module  # type: ignore[union-attr]
+        return spec
+
+
+_HOOK = _JaxImport()
+
+
+def _unhook() -> None:
+    if _HOOK in sys.meta_path:
+        sys.meta_path.remove(_HOOK)
+
+
+if "jax" not in sys.modules:  # else the classes register as they are defined
+    sys.meta_path.insert(0, _HOOK)
 
 
 def batch_broadcast(a: Any, b: Any, k: int, what: str, sa: Any, sb: Any) -> None:
@@ -402,12 +461,15 @@ class Batched:
         return cls._wrap(out)
 
     @classmethod
-    def identity(cls: type[_B], shape: int | tuple[int, ...] = ()) -> _B:
+    def identity(cls: type[_B], shape: int | tuple[int, ...] = (), *, like: object = None) -> _B:
         """The identity element, repeated over the batch shape ``shape``.
 
         Parameters
         ----------
         shape : int or tuple of int
+        like : array or pose object, optional
+            Build the array in this array's library, dtype and device (a torch tensor, a
+            JAX array, a NumPy float32 array, ...); NumPy float64 by default.
 
         Returns
         -------
@@ -419,7 +481,8 @@ class Batched:
         >>> SO3.identity(3).shape, SO3.identity() == SO3()
         ((3,), True)
         """
-        return cls._wrap(np.broadcast_to(cls._unit, (*batch_shape(shape), *cls._trail)).copy())
+        unit = np.broadcast_to(cls._unit, (*batch_shape(shape), *cls._trail)).copy()
+        return cls._wrap(made_like(unit, like))
 
     # -- comparison ---------------------------------------------------------------------
 

@@ -8,6 +8,7 @@ namespaces below, so that the same formula serves both without being kept in ste
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import sys
@@ -504,7 +505,8 @@ def foreign(args: Sequence[Any]) -> Any:
     arrays or alone) give :data:`LAZY`: the caller maps its NumPy function over the blocks
     with :func:`lazy`.
     """
-    if any(_library(a) == "dask" for a in args):
+    # numbers and flags are skipped first: torch.compile cannot read a builtin type's module
+    if any(type(a) not in _NATIVE and _library(a) == "dask" for a in args):
         return _lazy_or_mix(args)
     arrays = [
         a
@@ -583,9 +585,15 @@ class GenericOps:
     def __init__(self, xp: Any, dtype: Any, device: Any, traced: bool) -> None:
         self.xp, self.dtype, self.device, self.traced = xp, dtype, device, traced
         self.torch = not traced and xp.__name__.endswith("torch")
+        self.numpy_backed = xp.__name__.split(".")[-1] in ("numpy", "array_api_strict")
         self.bad: Any = None
         self.sqrt, self.cos, self.sin, self.atan2 = xp.sqrt, xp.cos, xp.sin, xp.atan2
         self.abs, self.maximum, self.hypot = xp.abs, xp.maximum, xp.hypot
+
+    def quiet(self, **kw: Any) -> Any:
+        """``np.errstate(**kw)`` for namespaces computed by NumPy (array-api-strict), a
+        null context for the others (and ``torch.compile`` cannot trace ``errstate``)."""
+        return np.errstate(**kw) if self.numpy_backed else contextlib.nullcontext()
 
     def const(self, v: Any) -> Any:
         """``v`` as an array of this dtype and device (arrays pass through). PyTorch's
@@ -720,7 +728,7 @@ class GenericOps:
         traced = self.traced or tracing(n2)
         if not traced:
             xp = self.xp
-            with np.errstate(invalid="ignore"):
+            with self.quiet(invalid="ignore"):
                 m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
             if bool(m > 0.0) or (zero is None and bool(m == 0.0)):
                 return n2
@@ -743,7 +751,7 @@ class GenericOps:
         xp = self.xp
         tiny = float(xp.finfo(self.dtype).smallest_normal)
         if not (self.traced or tracing(n2)):
-            with np.errstate(invalid="ignore"):
+            with self.quiet(invalid="ignore"):
                 m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
             if bool(m >= tiny):
                 return c, n2
@@ -767,7 +775,7 @@ class GenericOps:
         infinity from any input entry to the result: eagerly the result alone is tested
         (one sum), and the inputs only when it is not finite, to name the one refused."""
         if not (self.traced or tracing(result)):
-            with np.errstate(invalid="ignore"):
+            with self.quiet(invalid="ignore"):
                 z = self.xp.sum(self.stop(result) * 0.0)
             if not bool(self.xp.isnan(z)):
                 return result
@@ -779,7 +787,7 @@ class GenericOps:
         """Where a pose of ``a`` (``k`` trailing dimensions) holds NaN or infinity:
         ``x * 0`` is NaN exactly for those, and a sum keeps the NaN (two passes over the
         data, where ``isfinite`` and ``all`` make five)."""
-        with np.errstate(invalid="ignore"):  # NumPy-backed namespaces (array-api-strict)
+        with self.quiet(invalid="ignore"):
             z = self.stop(a) * 0.0
         return self.xp.isnan(self.xp.sum(z, axis=tuple(range(-k, 0))) if k else z)
 
@@ -790,7 +798,7 @@ class GenericOps:
         if self.traced or tracing(a):
             self.refuse(self.nonfinite(a, k), message)
             return
-        with np.errstate(invalid="ignore"):
+        with self.quiet(invalid="ignore"):
             z = self.xp.isnan(self.xp.sum(self.stop(a) * 0.0))
         # under jax.jit, arithmetic on a concrete array closed over is traced all the same
         if tracing(z) or bool(z):

@@ -73,6 +73,7 @@ from .rotations import (
     skew,
     skew_entries,
     skewa,
+    tol_text,
 )
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
@@ -282,7 +283,7 @@ def _x_trexp(xp: Any, x: object) -> Any:
     if shape[-1:] == (3,) and shape[-2:] != (3, 3):  # a rotation vector: one check on |ω|²
         v, ops = generic_in(x, xp, "x", (3,), finite=False)
         c = cols(v, 3)
-        with np.errstate(over="ignore"):  # NumPy-backed namespaces: refused just below
+        with ops.quiet(over="ignore"):  # refused just below
             n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
         n2 = ops.checked_norm2(n2, v, 1, "x", huge=_HUGE)
     else:
@@ -374,7 +375,9 @@ def _x_trlog(
             dev = [ops.abs(a[..., 3, k] - one[k]) for k in range(4)]
             worst = ops.maximum(ops.maximum(dev[0], dev[1]), ops.maximum(dev[2], dev[3]))
             tol = generic_tol(ops, atol)
-            ops.refuse(worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol:g}")
+            ops.refuse(
+                worst > tol, f"T: expected a bottom row (0, 0, 0, 1) to within {tol_text(ops, tol)}"
+            )
         v = _vmul(w, [a[..., k, 3] for k in range(3)], -0.5, _d(theta, ops))
         x, y, z = w
         if twist:

@@ -107,7 +107,7 @@ def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, Generi
     normal number (:meth:`GenericOps.scale_free`)."""
     a, ops = generic_in(q, xp, name, (4,), finite=False)
     c = cols(a, 4)
-    with np.errstate(over="ignore", invalid="ignore"):  # NumPy-backed namespaces
+    with ops.quiet(over="ignore", invalid="ignore"):
         n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
     c, n2 = ops.scale_free(c, n2, a, 1, name, _ZERO_Q.replace("q:", f"{name}:", 1))
     return c, n2, ops
@@ -534,7 +534,7 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
 def _x_qinv(xp: Any, q: object) -> Any:
     a, ops = generic_in(q, xp, "q", (4,))
     c = cols(a, 4)
-    with np.errstate(over="ignore"):  # NumPy-backed namespaces
+    with ops.quiet(over="ignore"):
         n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
     # Where |q|² or 1/|q|⁴ (the gradient's) would overflow or underflow, rescale by
     # m = max |q_i| first; m is cut from the gradient, exact since q*/|q|² does not

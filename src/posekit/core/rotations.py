@@ -493,6 +493,13 @@ def generic_tol(ops: GenericOps, atol: object) -> float:
     return 1e-4 if ops.xp.finfo(ops.dtype).bits == 32 else ATOL64
 
 
+def tol_text(ops: GenericOps, tol: float) -> str:
+    """``tol`` for an error message; under tracing (where the message is never shown, and
+    ``torch.compile`` with dynamic shapes may hold ``tol`` as a symbol it cannot format)
+    just ``"atol"``."""
+    return "atol" if ops.traced else f"{tol:g}"
+
+
 def generic_rotation_in(
     xp: Any, R: object, name: str, check: object, atol: object
 ) -> tuple[list[Any], GenericOps, Any]:
@@ -516,7 +523,10 @@ def generic_rotation_in(
         if shape[-1] == 3 and not (ops.traced or tracing(bad)) and bool(xp.any(bad)):
             ops.refuse_nonfinite(a, 2, name)
         what = "a rotation matrix" if shape[-1] == 3 else "a rigid transform with a rotation part"
-        ops.refuse(bad, f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0)")
+        ops.refuse(
+            bad,
+            f"{name}: expected {what} (|RᵀR - I| <= {tol_text(ops, tol)} elementwise, det R > 0)",
+        )
     return e, ops, a
 
 
@@ -662,7 +672,7 @@ def _x_trnorm(xp: Any, R: object) -> Any:
         sv[..., 1] <= 1e-12 * sv[..., 0],
         "R: a matrix has rank below 2; it has no unique nearest rotation",
     )
-    d = xp.sign(xp.linalg.det(mm(u, vt)))
+    d = ops.where(xp.linalg.det(mm(u, vt)) < 0.0, -1.0, 1.0)  # ±1 (xp.sign breaks torch.compile)
     u = xp.concat([u[..., :, :2], u[..., :, 2:] * d[..., None, None]], axis=-1)
     sv = xp.concat([sv[..., :2], sv[..., 2:] * d[..., None]], axis=-1)
     q = mm(u, vt)
