@@ -40,7 +40,7 @@ from ._ops import (
     stack_last,
 )
 from .euler import fast_ok, matrix_out
-from .quaternions import _shepperd_single, shepperd, shepperd_select
+from .quaternions import _shepperd_single, generic_shepperd, shepperd
 from .rotations import generic_rotation_in
 
 __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
@@ -237,7 +237,7 @@ def _x_tr2angvec(
 ) -> tuple[Any, Any]:
     f = unit_factor(unit)
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
-    w, x, y, z = shepperd_select(r, ops)
+    w, x, y, z = generic_shepperd(r, ops)
     n2 = x * x + y * y + z * z
     pos = n2 > 0.0  # the double where: the axis of the identity is 0, with no 0/0
     n = ops.sqrt(ops.where(pos, n2, 1.0))

@@ -32,7 +32,7 @@ from .._checks import (
 )
 from ._ops import LAZY, ArrayOps, GenericOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
-from .quaternions import _r_entries, _x_quat, q2r, qunit, r2q, shepperd_select
+from .quaternions import _r_entries, _x_quat, generic_shepperd, q2r, qunit, r2q
 from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
@@ -119,7 +119,7 @@ def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) ->
 
 def _x_trmean(xp: Any, T: object, weights: object = None, axis: object = None) -> Any:
     r, ops, a = generic_rotation_in(xp, T, "T", True, None)
-    q = ops.stack(shepperd_select(r, ops))
+    q = ops.stack(generic_shepperd(r, ops))
     m, w, axes = _x_qmean_of(ops, q, weights, axis)
     w0, x0, y0, z0 = (m[..., k] for k in range(4))
     e = _r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))
@@ -254,7 +254,7 @@ def _x_angdist(xp: Any, A: object, B: object, unit: str = "rad") -> Any:
     ops.merge(o2)
     # the entries of Aᵀ B, then the angle of its quaternion (exact near 0 and near π)
     rel = [sum(a[3 * k + i] * b[3 * k + j] for k in range(3)) for i in range(3) for j in range(3)]
-    w, x, y, z = shepperd_select(rel, ops)
+    w, x, y, z = generic_shepperd(rel, ops)
     n2 = x * x + y * y + z * z
     pos = n2 > 0.0
     n = ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)

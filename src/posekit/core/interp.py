@@ -44,9 +44,9 @@ from .quaternions import (
     _r_entries,
     _shepperd_single,
     _x_quat,
+    generic_shepperd,
     q2r,
     r2q,
-    shepperd_select,
     unit_quaternion,
 )
 from .rotations import (
@@ -238,7 +238,7 @@ def _x_trinterp(xp: Any, T0: object, T1: object, s: object = None) -> Any:
                 f"{tuple(a0.shape)} and {tuple(a1.shape)}"
             )
     t = _x_fraction(xp, s, ops)
-    q = slerp_components(shepperd_select(r0, ops), shepperd_select(r1, ops), t, ops, True)
+    q = slerp_components(generic_shepperd(r0, ops), generic_shepperd(r1, ops), t, ops, True)
     w, x, y, z = q
     e = _r_entries(w, x, y, z, 2.0 / (w * w + x * x + y * y + z * z))
     if n == 4:

@@ -62,7 +62,7 @@ from ._ops import (
 )
 from .angvec import rodrigues
 from .euler import matrix_out
-from .quaternions import shepperd, shepperd_select
+from .quaternions import generic_shepperd, shepperd
 from .rotations import (
     ATOL64,
     check_bottom_rows,
@@ -368,7 +368,7 @@ def _x_trlog(
     xp: Any, T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
 ) -> Any:
     r, ops, a = generic_rotation_in(xp, T, "T", check, atol)
-    w, theta = _so3_log(shepperd_select(r, ops), ops)
+    w, theta = _so3_log(generic_shepperd(r, ops), ops)
     if a.shape[-1] == 4:
         if check:
             one = (0.0, 0.0, 0.0, 1.0)

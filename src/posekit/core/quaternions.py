@@ -305,26 +305,37 @@ def shepperd_select(r: Any, ops: GenericOps) -> list[Any]:
     c2 = d2 >= d3
     k = [_k_column(i, r) for i in range(4)]
     where = ops.where
-    if ops.torch:  # eager PyTorch: entry by entry (its stacks of strided entries are slow)
-        q = [where(c0, k[0][j], where(c1, k[1][j], where(c2, k[2][j], k[3][j]))) for j in range(4)]
-        f = where(q[0] >= 0.0, 1.0, -1.0) / ops.sqrt(
-            q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
-        )
-        return [e * f for e in q]
-    # compiled (XLA): the four columns as arrays (..., 4), picked whole and normalised
-    # once; entry by entry, the compiler recomputes the selection for each output entry
-    xp = ops.xp
+    q = [where(c0, k[0][j], where(c1, k[1][j], where(c2, k[2][j], k[3][j]))) for j in range(4)]
+    f = where(q[0] >= 0.0, 1.0, -1.0) / ops.sqrt(
+        q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
+    )
+    return [e * f for e in q]
+
+
+def generic_shepperd(r: Any, ops: GenericOps) -> list[Any]:
+    """:func:`shepperd_select` on another library's arrays. Eager PyTorch takes it entry by
+    entry; compiled namespaces (XLA) take the four columns of K as arrays (..., 4), picked
+    whole and normalised once: entry by entry, the compiler recomputes the selection for
+    each output entry (three times slower under ``jax.jit``). The same selection and
+    arithmetic either way."""
+    if ops.torch:
+        return shepperd_select(r, ops)
+    d0, d1, d2, d3 = _k_diagonal(r)
+    c0 = (d0 >= d1) & (d0 >= d2) & (d0 >= d3)
+    c1 = (d1 >= d2) & (d1 >= d3)
+    c2 = d2 >= d3
+    xp, where = ops.xp, ops.where
     c = [xp.expand_dims(x, axis=-1) for x in (c0, c1, c2)]
-    kk = [ops.stack(col) for col in k]
-    qq = where(c[0], kk[0], where(c[1], kk[1], where(c[2], kk[2], kk[3])))
-    f = where(qq[..., 0] >= 0.0, 1.0, -1.0) / ops.sqrt(xp.sum(qq * qq, axis=-1))
-    qq = qq * xp.expand_dims(f, axis=-1)
-    return [qq[..., j] for j in range(4)]
+    k = [ops.stack(_k_column(i, r)) for i in range(4)]
+    q = where(c[0], k[0], where(c[1], k[1], where(c[2], k[2], k[3])))
+    f = where(q[..., 0] >= 0.0, 1.0, -1.0) / ops.sqrt(xp.sum(q * q, axis=-1))
+    q = q * xp.expand_dims(f, axis=-1)
+    return [q[..., j] for j in range(4)]
 
 
 def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
-    return ops.out(ops.stack(shepperd_select(r, ops)), 1)
+    return ops.out(ops.stack(generic_shepperd(r, ops)), 1)
 
 
 @blockwise((2, None, None), generic=_x_r2q, kernel=any_args)
