@@ -69,6 +69,7 @@ class Lib:
     ops: Callable[[], dict[str, Op]]
     jit: bool = False  # JAX: the timed call is ``jax.jit`` of the op
     timed: bool = True  # False: in the accuracy tables only
+    accuracy: bool = True  # False: in the speed tables only (a variant of another column)
     note: str = ""
     extra: tuple[str, ...] = field(default=())  # more modules it needs
 
@@ -99,6 +100,17 @@ def _posekit() -> dict[str, Op]:
         "log": Op(partial(pk.trlog, twist=True), "trlog(R, twist=True)"),
         "rpy": Op(partial(pk.tr2rpy, order="zyx"), "tr2rpy(R, order='zyx')"),
     }
+
+
+def _posekit_unchecked() -> dict[str, Op]:
+    """posekit trusting its input, as the peers do: the readers with ``check=False``
+    (matrix → quaternion, log); the other three operations have no check."""
+    import posekit as pk
+
+    ops = _posekit()
+    ops["m2q"] = Op(partial(pk.r2q, check=False), "r2q(R, check=False)")
+    ops["log"] = Op(partial(pk.trlog, twist=True, check=False), "trlog(R, twist=True, check=False)")
+    return ops
 
 
 def _roma() -> dict[str, Op]:
@@ -240,6 +252,15 @@ _NO_P3D = (
 
 LIBS = (
     Lib("posekit.torch", "posekit on torch", "torch", "posekit", "posekit", _posekit),
+    Lib(
+        "posekit.torch.nocheck",
+        "posekit on torch, check=False",
+        "torch",
+        "posekit",
+        "posekit",
+        _posekit_unchecked,
+        accuracy=False,
+    ),
     Lib("roma", "roma", "torch", "roma", "roma", _roma),
     Lib("kornia", "kornia", "torch", "kornia", "kornia", _kornia),
     Lib("pypose", "pypose", "torch", "pypose", "pypose", _pypose),
@@ -264,6 +285,16 @@ LIBS = (
     ),
     Lib("pytorch3d", "pytorch3d", "torch", "pytorch3d.transforms", "pytorch3d", dict, note=_NO_P3D),
     Lib("posekit.jax", "posekit on JAX (jit)", "jax", "posekit", "posekit", _posekit, jit=True),
+    Lib(
+        "posekit.jax.nocheck",
+        "posekit on JAX (jit), check=False",
+        "jax",
+        "posekit",
+        "posekit",
+        _posekit_unchecked,
+        jit=True,
+        accuracy=False,
+    ),
     Lib("jaxlie", "jaxlie (jit)", "jax", "jaxlie", "jaxlie", _jaxlie, jit=True),
     Lib(
         "scipy.jax",

@@ -331,7 +331,7 @@ def accuracy(
     pts = bp.points()
     dtypes = ("float64",) if quick else DTYPES
     for lib in _libs(framework, keys):
-        if lib.framework != framework:
+        if lib.framework != framework or not lib.accuracy:
             continue
         why = missing(lib)
         if why is not None:

@@ -32,7 +32,15 @@ from .._checks import (
 )
 from ._ops import LAZY, ArrayOps, GenericOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
-from .quaternions import _r_entries, _x_quat, generic_shepperd, q2r, qunit, r2q
+from .quaternions import (
+    _r_entries,
+    _x_quat,
+    generic_shepperd,
+    generic_shepperd_array,
+    q2r,
+    qunit,
+    r2q,
+)
 from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
@@ -119,7 +127,7 @@ def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) ->
 
 def _x_trmean(xp: Any, T: object, weights: object = None, axis: object = None) -> Any:
     r, ops, a = generic_rotation_in(xp, T, "T", True, None)
-    q = ops.stack(generic_shepperd(r, ops))
+    q = generic_shepperd_array(r, ops)
     m, w, axes = _x_qmean_of(ops, q, weights, axis)
     w0, x0, y0, z0 = (m[..., k] for k in range(4))
     e = _r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))

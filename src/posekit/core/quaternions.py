@@ -20,6 +20,7 @@ scalar-last layout
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -313,29 +314,42 @@ def shepperd_select(r: Any, ops: GenericOps) -> list[Any]:
 
 
 def generic_shepperd(r: Any, ops: GenericOps) -> list[Any]:
-    """:func:`shepperd_select` on another library's arrays. Eager PyTorch takes it entry by
-    entry; compiled namespaces (XLA) take the four columns of K as arrays (..., 4), picked
-    whole and normalised once: entry by entry, the compiler recomputes the selection for
-    each output entry (three times slower under ``jax.jit``). The same selection and
-    arithmetic either way."""
+    """:func:`shepperd_select` on another library's arrays, as components."""
     if ops.torch:
         return shepperd_select(r, ops)
+    q = generic_shepperd_array(r, ops)
+    return [q[..., j] for j in range(4)]
+
+
+def generic_shepperd_array(r: Any, ops: GenericOps) -> Any:
+    """:func:`shepperd_select` on another library's arrays, as an array ``(..., 4)``: the
+    same selection and arithmetic, laid out for a compiler (XLA). The squared norm and the
+    sign of the chosen column are picked entry by entry, the column itself as an array,
+    and nothing is reduced over the last axis: laid out otherwise, ``jax.jit`` runs it
+    two to four times slower."""
+    if ops.torch:
+        return ops.stack(shepperd_select(r, ops))
     d0, d1, d2, d3 = _k_diagonal(r)
     c0 = (d0 >= d1) & (d0 >= d2) & (d0 >= d3)
     c1 = (d1 >= d2) & (d1 >= d3)
     c2 = d2 >= d3
     xp, where = ops.xp, ops.where
+    k = [_k_column(i, r) for i in range(4)]
+
+    def pick(a: Sequence[Any]) -> Any:
+        return where(c0, a[0], where(c1, a[1], where(c2, a[2], a[3])))
+
+    n2 = pick([e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3] for e in k])
+    f = where(pick([e[0] for e in k]) >= 0.0, 1.0, -1.0) / ops.sqrt(n2)
     c = [xp.expand_dims(x, axis=-1) for x in (c0, c1, c2)]
-    k = [ops.stack(_k_column(i, r)) for i in range(4)]
-    q = where(c[0], k[0], where(c[1], k[1], where(c[2], k[2], k[3])))
-    f = where(q[..., 0] >= 0.0, 1.0, -1.0) / ops.sqrt(xp.sum(q * q, axis=-1))
-    q = q * xp.expand_dims(f, axis=-1)
-    return [q[..., j] for j in range(4)]
+    cols = [ops.stack(e) for e in k]
+    q = where(c[0], cols[0], where(c[1], cols[1], where(c[2], cols[2], cols[3])))
+    return q * xp.expand_dims(f, axis=-1)
 
 
 def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
-    return ops.out(ops.stack(generic_shepperd(r, ops)), 1)
+    return ops.out(generic_shepperd_array(r, ops), 1)
 
 
 @blockwise((2, None, None), generic=_x_r2q, kernel=any_args)

@@ -514,7 +514,10 @@ def generic_rotation_in(
         raise ValueError(f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape}")
     # a 3x3 matrix with NaN or infinity fails the rotation test: the finiteness test is
     # then made only to say which of the two refused it
-    a, ops = generic_in(R, xp, name, shape[-2:], finite=not checked or shape[-1] == 4)
+    # check=False under tracing skips every value test (NaN and infinity go through the
+    # arithmetic into the outputs): one pass over the input less
+    finite = (not checked or shape[-1] == 4) and (checked or not tracing(R))
+    a, ops = generic_in(R, xp, name, shape[-2:], finite=finite)
     tol = generic_tol(ops, atol)
     e = [a[..., i, j] for i in range(3) for j in range(3)]
     if checked:
