@@ -60,6 +60,9 @@ from .core.transforms import homtrans
 from .printing import trprint
 from .quaternion import UnitQuaternion
 
+#: Below this many entries (at least 9 per pose) a batch product cannot take a kernel.
+_KERNEL_SIZE = 9 * _kernels.THRESHOLD
+
 __all__ = ["SO3"]
 
 _M = TypeVar("_M", bound="MatrixPose")
@@ -196,7 +199,8 @@ class MatrixPose(Rotations):
                 return cls._wrap(foreign_product(a, b, self, other))
             if a.ndim == 2 and b.ndim == 2:
                 out = a.dot(b)  # the BLAS product of a @ b, at half of matmul's overhead
-            elif (k := _kernels.compose(a, b)) is not None:  # SE3, compiled (posekit[fast])
+            elif a.size >= _KERNEL_SIZE and (k := _kernels.compose(a, b)) is not None:
+                # SE3 batches of THRESHOLD poses or more, compiled (posekit[fast])
                 out = k
             else:
                 try:

@@ -739,6 +739,17 @@ class GenericOps:
             self.refuse(n2 == math.inf, huge)
         return n2
 
+    def _in_range(self, n2: Any, tiny: float) -> bool:
+        """Eagerly: whether every ``n2`` is a normal number (at least ``tiny``) and finite,
+        by one reduction (PyTorch: ``aminmax``, one pass; elsewhere the minimum of
+        ``n2 + 0 n2``, NaN exactly where ``n2`` is NaN or infinite)."""
+        if self.torch and n2.ndim:
+            lo, hi = sys.modules["torch"].aminmax(self.stop(n2))
+            return bool((lo >= tiny) & (hi < math.inf))
+        with self.quiet(invalid="ignore"):
+            m = self.xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
+        return bool(m >= tiny)
+
     def scale_free(
         self, c: list[Any], n2: Any, a: Any, k: int, name: str, zero: str
     ) -> tuple[list[Any], Any]:
@@ -750,11 +761,8 @@ class GenericOps:
         it). Eagerly one reduction tells that nothing needs doing (:meth:`checked_norm2`)."""
         xp = self.xp
         tiny = float(xp.finfo(self.dtype).smallest_normal)
-        if not (self.traced or tracing(n2)):
-            with self.quiet(invalid="ignore"):
-                m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
-            if bool(m >= tiny):
-                return c, n2
+        if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
+            return c, n2
         self.refuse_nonfinite(a, k, name)
         big = self.maximum(
             self.maximum(self.abs(c[0]), self.abs(c[1])),
