@@ -144,3 +144,17 @@ def test_planar_keeps_shape_and_values() -> None:
     assert _ops.planar(p, 2) is p  # already planar: no second copy
     small = a[0, :10]
     assert _ops.planar(small, 2) is small  # below PLANAR_MIN: unchanged
+
+
+def test_concurrent_calls_never_share_a_destination(small_blocks: None) -> None:
+    """Blocks write into their own call's output, also with calls in several threads at
+    once (the destination of a block is per thread)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    qs = [pk.r2q(_rotations(4 * N)) * (k + 1.0) for k in range(4)]
+    want = [pk.q2r(q) for q in qs]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        for _ in range(20):
+            got = list(pool.map(pk.q2r, qs))
+            for g, w in zip(got, want, strict=True):
+                torch.testing.assert_close(g, w, rtol=0, atol=2e-15)

@@ -438,24 +438,37 @@ def generic_blocks(
         return generic(xp, *args, **kwargs)
 
 
-#: While :func:`_fill` computes a block: ``[view, used]``, the block's rows of the whole
-#: output flattened to ``(block, entries)``, which :meth:`GenericOps.stack` writes into
-#: (once, when the shapes match) instead of making a new array that is then copied.
-_DEST: list[Any] = [None, False]
+class _Dest:
+    """Per thread, while :func:`_fill` computes a block: ``rows``, the block's rows of the
+    whole output flattened to ``(block, entries)``, which :meth:`GenericOps.stack` writes
+    into (once, when the shapes match) instead of making a new array that is then copied,
+    and ``used``, whether it did. Thread-local, so that concurrent calls never write into
+    each other's outputs (``threading`` is imported with the first PyTorch block)."""
+
+    local: Any = None
+
+    @classmethod
+    def get(cls) -> Any:
+        if cls.local is None:
+            import threading
+
+            cls.local = threading.local()
+        return cls.local
 
 
 def _fill(first: Any, block: Callable[[int], Any], n: int) -> Any:
     out = first.new_empty((n, *first.shape[1:]))
     out[:TORCH_BLOCK] = first
     flat = out.reshape(n, -1)
+    dest = _Dest.get()
     for i in range(TORCH_BLOCK, n, TORCH_BLOCK):
         rows = flat[i : i + TORCH_BLOCK]
-        _DEST[:] = [rows, False]
+        dest.rows, dest.used = rows, False
         try:
             p = block(i)
         finally:
-            used = _DEST[1]
-            _DEST[:] = [None, False]
+            used = dest.used
+            dest.rows, dest.used = None, False
         if p.data_ptr() != rows.data_ptr() or not p.is_contiguous():
             # written elsewhere; a result that is a view of what was written here is copied
             # out first, so that the two never overlap
@@ -659,14 +672,15 @@ class GenericOps:
             else xp.broadcast_to(e, shape)
             for e in entries
         ]
-        rows = _DEST[0]
+        dest = _Dest.local
+        rows = None if dest is None else getattr(dest, "rows", None)
         if (
             rows is not None
             and axis == -1
             and tuple(rows.shape) == (*shape, len(full))
             and rows.dtype == self.dtype
         ):
-            _DEST[:] = [None, True]
+            dest.rows, dest.used = None, True
             if len(full) <= 9:
                 # NumPy interleaves a few entries two to four times as fast as torch.stack
                 # (its strided writes); the views share the tensors' memory, nothing records
