@@ -622,3 +622,26 @@ def test_like_refuses_what_is_not_a_float_array(bad: Any) -> None:
         SO3.identity(like=bad)
     with pytest.raises(TypeError, match="like: expected an array of real floating dtype"):
         SE3.Rand(like=bad)
+
+
+def test_from_xyzw_and_twist_exp_keep_the_library() -> None:
+    """UnitQuaternion.from_xyzw and Twist3.exp(theta) on torch: torch out, gradients
+    through theta, the NumPy result's values; a NumPy twist with torch angles is the
+    mixing TypeError."""
+    torch = pytest.importorskip("torch", reason="torch is not installed")
+    pytest.importorskip("array_api_compat", reason="array-api-compat is not installed")
+    q = np.array([0.1, 0.2, 0.3, 0.9])
+    q /= np.linalg.norm(q)
+    u = UnitQuaternion.from_xyzw(torch.from_numpy(q))
+    assert type(u.A) is torch.Tensor
+    np.testing.assert_allclose(u.A.numpy(), UnitQuaternion.from_xyzw(q).A, rtol=0, atol=1e-15)
+    s = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+    theta = torch.tensor([0.1, 0.5], dtype=torch.float64, requires_grad=True)
+    T = Twist3(torch.from_numpy(s)).exp(theta)
+    assert type(T.A) is torch.Tensor
+    want = Twist3(s).exp(np.array([0.1, 0.5])).A
+    np.testing.assert_allclose(T.A.detach().numpy(), want, rtol=0, atol=1e-15)
+    (g,) = torch.autograd.grad(T.A[..., 0, 3].sum(), theta)
+    np.testing.assert_allclose(g.numpy(), np.cos([0.1, 0.5]), rtol=0, atol=1e-14)  # d sin/dθ
+    with pytest.raises(TypeError, match="mix of numpy and torch"):
+        Twist3(s).exp(theta)

@@ -41,7 +41,7 @@ from ._rotations import (
     overflow_error,
     points_error,
 )
-from .core._ops import foreign
+from .core._ops import eager_other, foreign
 from .core.average import qmean
 from .core.interp import qslerp
 from .core.quaternions import (
@@ -205,6 +205,8 @@ class UnitQuaternion(Quaternion, Rotations):
         >>> UnitQuaternion.from_xyzw([0, 0, 0, 1]) == UnitQuaternion()
         True
         """
+        if type(q) is not np.ndarray and eager_other(q) is not None:  # another library's
+            return cls(xyzw2q(q), check=check, atol=atol)
         return cls(xyzw2q(as_shaped(q, "q", (4,), finite=check)), check=check, atol=atol)
 
     # -- the rotation ---------------------------------------------------------------------

@@ -350,6 +350,8 @@ class Twist3(Batched):
             return SE3._wrap(trexp(self._data))
         if type(theta) in FAST_SCALARS:
             return SE3._wrap(trexp(real_scalar(theta, "theta") * self._data))
+        if eager_other(theta, self._data) is not None:  # another library's (mixing: TypeError)
+            return SE3._wrap(trexp(theta[..., None] * self._data))  # type: ignore[index]
         t = as_real(theta, "theta")
         broadcast_shapes(t.shape, self.shape, ("theta", "the twists"))
         return SE3._wrap(trexp(t[..., None] * self._data))
