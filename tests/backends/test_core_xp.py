@@ -589,6 +589,24 @@ def test_trexp_overflowing_norm_is_refused(xp: Any) -> None:
     w[1, 0] = 1e200 if xp.np_dtype == np.float64 else 1e30
     if xp.jit:
         assert np.isnan(xp.numpy(xp.call(pk.trexp, xp.asarray(w)))[1]).all()
-    elif xp.name != "numpy":  # NumPy rescales (its own test); the others refuse
+    elif xp.name == "numpy":  # NumPy rescales: a rotation, no refusal
+        assert pk.isrot(pk.trexp(w)).all()
+    else:
         with pytest.raises(ValueError, match=r"x: expected a rotation vector whose norm"):
             pk.trexp(xp.asarray(w))
+
+
+@pytest.mark.parametrize("f", [pk.r2q, pk.trlog])
+def test_unchecked_nonfinite_under_tracing_goes_through_the_arithmetic(xp: Any, f: Any) -> None:
+    """check=False under jit skips the NaN test too (docs/conventions.md): a NaN entry
+    reaches that pose's outputs through the arithmetic, the other poses stay finite;
+    eagerly it is refused all the same."""
+    R = _rotations(4)
+    R[2, 0, 1] = np.nan
+    if xp.jit:
+        out = xp.numpy(xp.call(f, xp.asarray(R), check=False))
+        assert np.isnan(out[2]).any()
+        assert np.isfinite(out[[0, 1, 3]]).all()
+    else:
+        with pytest.raises(ValueError, match=r"[RT]: expected finite numbers"):
+            f(xp.asarray(R), check=False)

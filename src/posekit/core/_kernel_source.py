@@ -350,12 +350,11 @@ _MATRIX = """(x, out, f, i0, i1, i2):
     return bad
 """
 
-#: The loop of a plan's angles: written in the order ``i0 i1 i2``, times ``g``.
-_ANGLES = (
-    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
-    tol, lock, g = F(tol), F(lock), F(g)
-    bad = 0
-    for i in prange(a.shape[0]):
+#: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
+#: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with
+#: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``.
+_READ_ROTATION = (
+    """
         t = 0.0
         for j in range(a.shape[1]):
             for m in range(a.shape[2]):
@@ -365,7 +364,17 @@ _ANGLES = (
     + """
         if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
             bad += 1
-            continue
+            continue"""
+)
+
+#: The loop of a plan's angles: written in the order ``i0 i1 i2``, times ``g``.
+_ANGLES = (
+    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
+    tol, lock, g = F(tol), F(lock), F(g)
+    bad = 0
+    for i in prange(a.shape[0]):"""
+    + _READ_ROTATION
+    + """
         e = PLAN(r, zero_last, lock)
         if flip:
             e = zyz_flip(r, e, lock)
@@ -409,17 +418,9 @@ _LOOPS = {
     "r2q": """(a, out, tol, check):
     tol = F(tol)
     bad = 0
-    for i in prange(a.shape[0]):
-        t = 0.0
-        for j in range(a.shape[1]):
-            for m in range(a.shape[2]):
-                t += a[i, j, m]
-        r = """
-    + _reads("a")
+    for i in prange(a.shape[0]):"""
+    + _READ_ROTATION
     + """
-        if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
-            bad += 1
-            continue
         q = shepperd_select(r)
         for j in range(4):
             out[i, j] = q[j]

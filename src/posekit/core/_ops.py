@@ -301,23 +301,33 @@ def _blocked(
     f: Any, trails: tuple[int | None, ...], args: tuple[Any, ...], kwargs: Any, n: int
 ) -> Any:
     """``f(*args, **kwargs)`` for a flat batch of ``n`` > 2 BLOCK poses, by blocks."""
-    split = []
-    for a, t in zip(args, trails, strict=False):
-        if t is None:
-            split.append(False)
-        elif type(a) is np.ndarray and a.ndim == t + 1 and len(a) == n:
-            split.append(True)
-        elif type(a) is np.ndarray and a.ndim > t:
-            return f(*args, **kwargs)
-        else:
-            split.append(False)
-    split += [False] * (len(args) - len(split))
+    split = _split_plan(args, trails, n, lambda a: type(a) is np.ndarray)
+    if split is None:
+        return f(*args, **kwargs)
     try:
         return _by_blocks(f, args, split, n, kwargs)
     except ForeignArray:
         raise
     except (ValueError, TypeError):
         return f(*args, **kwargs)
+
+
+def _split_plan(
+    args: tuple[Any, ...], trails: tuple[int | None, ...], n: int, ours: Callable[[Any], bool]
+) -> list[bool] | None:
+    """Which positional arguments a blocked call splits along the batch axis: the arrays
+    (``ours``) with one batch dimension of length ``n``; arrays with no batch dimension,
+    non-arrays and arguments beyond ``trails`` pass whole. None when an array has another
+    batch shape (the call then runs unblocked)."""
+    split = []
+    for a, t in zip(args, trails, strict=False):
+        if t is None or not ours(a) or a.ndim <= t:
+            split.append(False)
+        elif a.ndim == t + 1 and len(a) == n:
+            split.append(True)
+        else:
+            return None
+    return split + [False] * (len(args) - len(split))
 
 
 def _elsewhere(
@@ -409,16 +419,9 @@ def generic_blocks(
     ):
         return generic(xp, *args, **kwargs)
     n = len(x)  # type: ignore[arg-type]
-    split = []
-    for a, t in zip(args, trails, strict=False):
-        nd = getattr(a, "ndim", 0)
-        if t is None or _library(a) != "torch" or nd <= t:
-            split.append(False)
-        elif nd == t + 1 and len(a) == n:
-            split.append(True)
-        else:
-            return generic(xp, *args, **kwargs)
-    split += [False] * (len(args) - len(split))
+    split = _split_plan(args, trails, n, lambda a: _library(a) == "torch")
+    if split is None:
+        return generic(xp, *args, **kwargs)
     torch = sys.modules["torch"]
     recorded = torch.is_grad_enabled() and any(getattr(a, "requires_grad", False) for a in args)
 
@@ -718,7 +721,7 @@ class GenericOps:
             raise ValueError(message + idx)
 
     def refuse_zero(self, n2: Any, message: str) -> Any:
-        """:meth:`refuse` where ``n2`` (a squared norm) is 0, and ``n2`` back, with 1 in
+        """:meth:`refuse` where ``n2`` (a norm or a squared norm) is 0, and ``n2`` back, with 1 in
         the refused entries under tracing so that nothing divides by zero (eagerly a
         refusal has raised: nothing to replace, and no ``where`` to pay for)."""
         bad = n2 == 0.0
@@ -727,34 +730,20 @@ class GenericOps:
             return self.where(bad, 1.0, n2)
         return n2
 
-    def checked_norm2(
-        self, n2: Any, a: Any, k: int, name: str, zero: str | None = None, huge: str | None = None
-    ) -> Any:
+    def checked_norm2(self, n2: Any, a: Any, k: int, name: str, huge: str) -> Any:
         """The squared norms ``n2`` of the poses of ``a`` (``k`` trailing dimensions, read
         with ``finite=False``), with the value checks of ``a`` made on them: NaN or
-        infinity in ``a``, and with the messages given, a zero norm (``zero``; then 1 is
-        put there under tracing, as :meth:`refuse_zero`) or one that overflows (``huge``).
-
-        Eagerly one reduction answers all of them (``n2 + 0 n2`` is NaN exactly where
-        ``a`` has NaN or infinity or ``n2`` overflows, and its minimum is NaN, 0 or
-        positive), and the tests that name the poses run only when it fails.
-        """
-        traced = self.traced or tracing(n2)
-        if not traced:
-            xp = self.xp
-            with self.quiet(invalid="ignore"):
-                m = xp.min(n2 + self.stop(n2) * 0.0) if n2.ndim else n2 + 0.0 * n2
-            if bool(m > 0.0) or (zero is None and bool(m == 0.0)):
-                return n2
+        infinity in ``a``, and a norm that overflows (refused with ``huge``). Eagerly one
+        reduction answers both (:meth:`_in_range`); the tests that name the poses run
+        only when it fails."""
+        if not (self.traced or tracing(n2)) and self._in_range(n2, 0.0):
+            return n2
         self.refuse_nonfinite(a, k, name)
-        if zero is not None:
-            n2 = self.refuse_zero(n2, zero)
-        if huge is not None:
-            self.refuse(n2 == math.inf, huge)
+        self.refuse(n2 == math.inf, huge)
         return n2
 
     def _in_range(self, n2: Any, tiny: float) -> bool:
-        """Eagerly: whether every ``n2`` is a normal number (at least ``tiny``) and finite,
+        """Eagerly: whether every ``n2`` is at least ``tiny`` and finite (not NaN),
         by one reduction (PyTorch: ``aminmax``, one pass; elsewhere the minimum of
         ``n2 + 0 n2``, NaN exactly where ``n2`` is NaN or infinite)."""
         if self.torch and n2.ndim:
@@ -772,7 +761,7 @@ class GenericOps:
         ``n2`` rescaled by ``max |cᵢ|`` where ``n2`` would overflow or is not a normal
         number (as :func:`scaled` does on NumPy), zero vectors refused with ``zero``,
         NaN and infinity refused. The scale is cut from the gradient (nothing depends on
-        it). Eagerly one reduction tells that nothing needs doing (:meth:`checked_norm2`)."""
+        it). Eagerly one reduction tells that nothing needs doing (:meth:`_in_range`)."""
         xp = self.xp
         tiny = float(xp.finfo(self.dtype).smallest_normal)
         if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
@@ -872,7 +861,7 @@ def generic_in(
         expected = "(..., " + ", ".join(str(n) for n in trailing) + ")"
         raise ValueError(f"{name}: expected shape {expected}, got shape {tuple(a.shape)}")
     traced = tracing(a)
-    if k >= PLANAR_K and not traced and _library(a) == "torch":
+    if k == 2 and not traced and _library(a) == "torch":  # matrices (vectors: no gain)
         a = planar(a, k)
     ops = GenericOps(xp, a.dtype, device_of(a), traced)
     if finite:
@@ -882,7 +871,6 @@ def generic_in(
 
 #: Batches of at least this many poses are laid out component-first (:func:`planar`).
 PLANAR_MIN = 512
-PLANAR_K = 2
 
 
 def planar(a: Any, k: int) -> Any:
