@@ -639,6 +639,14 @@ class GenericOps:
             return sys.modules["jax"].lax.stop_gradient(x)
         return x
 
+    @staticmethod
+    def keep(x: Any) -> Any:
+        """``x``, computed once: under ``jax.jit`` an optimisation barrier, so that XLA
+        does not compute ``x`` again inside every fused consumer (``x`` elsewhere)."""
+        if type(x).__module__.partition(".")[0] in ("jax", "jaxlib"):
+            return sys.modules["jax"].lax.optimization_barrier(x)
+        return x
+
     def inv_norm(self, n2: Any) -> Any:
         """``1 / sqrt(n2)``, exactly 1 where ``n2`` is 1 to 4 eps (a unit input kept as is),
         with the derivative of ``1 / sqrt(n2)`` there too (not the snapped constant's 0)."""
@@ -774,7 +782,8 @@ class GenericOps:
         for e in c[3:-1]:
             big = self.maximum(big, self.abs(e))
         f = self.stop(self.where(((n2 < tiny) | (n2 == math.inf)) & (big > 0.0), big, 1.0))
-        c = [e / f for e in c]
+        g = self.keep(1.0 / f)  # exactly 1 but where rescaled
+        c = [e * g for e in c]
         n2 = c[0] * c[0]
         for e in c[1:]:
             n2 = n2 + e * e
@@ -827,11 +836,22 @@ class GenericOps:
         if self.bad is not None:
             self.bad = self.xp.any(self.xp.broadcast_to(self.bad, shape), axis=axes)
 
+    def fold(self, f: Any) -> Any:
+        """A per-pose quantity ``f`` (batch shape) with NaN in the poses a traced value
+        check refused, and nothing left for :meth:`out` to mark: for a caller whose result
+        is NaN wherever ``f`` is (a factor of every entry). Under ``jax.jit`` the check
+        then runs in the pass that makes ``f``, not in a pass of its own."""
+        if self.bad is None:
+            return f
+        f, self.bad = self.where(self.bad, math.nan, f), None
+        return f
+
     def out(self, result: Any, trailing: int) -> Any:
         """``result`` with NaN in the poses a traced value check refused."""
         if self.bad is None:
             return result
-        mask = self.xp.reshape(self.bad, (*self.bad.shape, *(1,) * trailing))
+        # kept: XLA would otherwise compute the checks again for every entry of the result
+        mask = self.xp.reshape(self.keep(self.bad), (*self.bad.shape, *(1,) * trailing))
         return self.where(mask, math.nan, result)
 
 

@@ -321,12 +321,13 @@ def generic_shepperd(r: Any, ops: GenericOps) -> list[Any]:
     return [q[..., j] for j in range(4)]
 
 
-def generic_shepperd_array(r: Any, ops: GenericOps) -> Any:
+def generic_shepperd_array(r: Any, ops: GenericOps, fold: bool = False) -> Any:
     """:func:`shepperd_select` on another library's arrays, as an array ``(..., 4)``: the
     same selection and arithmetic, laid out for a compiler (XLA). The squared norm and the
     sign of the chosen column are picked entry by entry, the column itself as an array,
     and nothing is reduced over the last axis: laid out otherwise, ``jax.jit`` runs it
-    two to four times slower."""
+    two to four times slower. With ``fold``, the poses a traced check refused are made
+    NaN here (:meth:`GenericOps.fold`), for a caller that returns this array as it is."""
     if ops.torch:
         return ops.stack(shepperd_select(r, ops))
     d0, d1, d2, d3 = _k_diagonal(r)
@@ -340,6 +341,8 @@ def generic_shepperd_array(r: Any, ops: GenericOps) -> Any:
         return where(c0, a[0], where(c1, a[1], where(c2, a[2], a[3])))
 
     n2 = pick([e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3] for e in k])
+    if fold:
+        n2 = ops.fold(n2)
     f = where(pick([e[0] for e in k]) >= 0.0, 1.0, -1.0) / ops.sqrt(n2)
     c = [xp.expand_dims(x, axis=-1) for x in (c0, c1, c2)]
     cols = [ops.stack(e) for e in k]
@@ -349,7 +352,7 @@ def generic_shepperd_array(r: Any, ops: GenericOps) -> Any:
 
 def _x_r2q(xp: Any, R: object, check: object, atol: object) -> Any:
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
-    return ops.out(generic_shepperd_array(r, ops), 1)
+    return ops.out(generic_shepperd_array(r, ops, fold=True), 1)
 
 
 @blockwise((2, None, None), generic=_x_r2q, kernel=any_args)
