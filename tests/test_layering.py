@@ -2,8 +2,8 @@
 
 Layers, bottom up: ``_checks``; the core modules in their order; ``printing``; the classes;
 ``plot``; the command line. A module may import its own layer's earlier modules and any
-lower layer at module level. Inside functions (lazy imports) a class may also reach
-``plot``, and anything may reach matplotlib or scipy.
+lower layer at module level. Inside functions (lazy imports) and under ``TYPE_CHECKING``
+(never run) a class may also reach ``plot``, and anything may reach matplotlib or scipy.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ CORE = [
     "core._kernel_source",
     "core._kernels",
     "core._ops",
+    "core._generic",
     "core._dask",
     "core.rotations",
     "core.transforms",
@@ -106,6 +107,7 @@ def imports(path: Path) -> tuple[list[tuple[str, int]], list[tuple[str, int]]]:
         n.lineno
         for f in ast.walk(tree)
         if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef))
+        or (isinstance(f, ast.If) and ast.unparse(f.test) == "TYPE_CHECKING")
         for n in ast.walk(f)
         if isinstance(n, (ast.Import, ast.ImportFrom))
     }
@@ -158,3 +160,31 @@ def test_import_posekit_is_light() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+#: NumPy and float calls through every layer (functions, classes, printing, a refusal).
+NUMPY_CALLS = """
+import sys, numpy as np, posekit as pk
+R = pk.rpy2r(0.1, 0.2, 0.3)
+T = pk.trotx(0.4) @ pk.transl(1.0, 2.0, 3.0)
+Rs = pk.rand_r(np.random.default_rng(0), 5)
+q = pk.r2q(R); pk.q2r(q); pk.tr2eul(R); pk.tr2rpy(Rs); pk.r2q(Rs); pk.qmean(pk.r2q(Rs))
+pk.trlog(T); pk.trexp(pk.trlog(T)); pk.trinterp(T, T, 0.5); pk.tr2angvec(R.tolist())
+pk.angvec2r(0.3, [1, 0, 0]); pk.oa2r([0, 1, 0], [0, 0, 1]); pk.qqmul(q, q); pk.trnorm(R)
+a = pk.SE3(T) * pk.SE3.Rx(0.2); pk.SO3(Rs).inv(); pk.UnitQuaternion(q) * pk.UnitQuaternion(q)
+pk.Twist3(a).exp(0.5); str(a); pk.trprint(T)
+try:
+    pk.r2q(np.zeros((3, 3)))
+except ValueError:
+    pass
+print("posekit.core._generic" in sys.modules)
+"""
+
+
+def test_numpy_paths_never_import_the_generic_path() -> None:
+    """The generic path (:mod:`posekit.core._generic`) is imported only when an array of
+    another library arrives: NumPy arrays, lists and floats never load it."""
+    out = subprocess.run(
+        [sys.executable, "-c", NUMPY_CALLS], capture_output=True, text=True, check=True
+    )
+    assert out.stdout.split()[-1] == "False", out.stdout

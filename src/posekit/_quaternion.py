@@ -33,7 +33,7 @@ from ._pose import (
     stacked,
 )
 from ._rotations import NUMBERS, POINTS, Rotations
-from .core._ops import GenericOps, eager_foreign, eager_other, generic_in, tracing
+from .core._ops import eager_foreign, eager_other, generic_in, tracing
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
 from .core.rotations import default_atol, generic_tol
 
@@ -84,6 +84,8 @@ def foreign_unit(q: Any, atol: float | None, name: str = "q") -> Any:
     """:func:`check_unit` for an array of another library: refuses (eager) or makes NaN
     (traced) the quaternions whose norm is off 1 by more than the tolerance."""
     from array_api_compat import device
+
+    from .core._generic import GenericOps
 
     ops = GenericOps(eager_foreign((q,)), q.dtype, device(q), tracing(q))
     tol = generic_tol(ops, atol)

@@ -1,6 +1,6 @@
 """PyTorch's eager fast path: long batches in blocks, matrices laid out component-first.
 
-``generic_blocks`` (in ``posekit.core._ops``) runs long flat CPU batches in blocks of
+``generic_blocks`` (in ``posekit.core._generic``) runs long flat CPU batches in blocks of
 ``TORCH_BLOCK`` poses, writing each block's result straight into the output (or, under
 autograd, concatenating); ``planar`` lays matrix inputs out component-first. Both must be
 invisible: the same values as one unblocked call to a few ulp (PyTorch's vectorised and
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import posekit as pk
-from posekit.core import _ops
+from posekit.core import _generic
 
 torch = pytest.importorskip("torch", reason="torch is not installed")
 pytest.importorskip("array_api_compat", reason="array-api-compat is not installed")
@@ -26,8 +26,8 @@ N = 1000  # > 2 blocks of 64 and not a multiple of 64: the last block is short
 
 @pytest.fixture
 def small_blocks(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(_ops, "TORCH_BLOCK", 64)
-    monkeypatch.setattr(_ops, "PLANAR_MIN", 1)
+    monkeypatch.setattr(_generic, "TORCH_BLOCK", 64)
+    monkeypatch.setattr(_generic, "PLANAR_MIN", 1)
 
 
 def _rotations(n: int, dtype: object = torch.float64) -> object:
@@ -42,8 +42,8 @@ def _rotations(n: int, dtype: object = torch.float64) -> object:
 
 def _unblocked(monkeypatch: pytest.MonkeyPatch, f: object, *args: object) -> object:
     with monkeypatch.context() as m:
-        m.setattr(_ops, "TORCH_BLOCK", 10**9)
-        m.setattr(_ops, "PLANAR_MIN", 10**9)
+        m.setattr(_generic, "TORCH_BLOCK", 10**9)
+        m.setattr(_generic, "PLANAR_MIN", 10**9)
         return f(*args)  # type: ignore[operator]
 
 
@@ -137,13 +137,13 @@ def test_block_errors_name_the_whole_batch_index(small_blocks: None) -> None:
 
 def test_planar_keeps_shape_and_values() -> None:
     a = torch.arange(2 * 600 * 9, dtype=torch.float64).reshape(2, 600, 3, 3)
-    p = _ops.planar(a, 2)
+    p = _generic.planar(a, 2)
     assert p.shape == a.shape
     assert torch.equal(p, a)
     assert p[..., 1, 2].is_contiguous()
-    assert _ops.planar(p, 2) is p  # already planar: no second copy
+    assert _generic.planar(p, 2) is p  # already planar: no second copy
     small = a[0, :10]
-    assert _ops.planar(small, 2) is small  # below PLANAR_MIN: unchanged
+    assert _generic.planar(small, 2) is small  # below PLANAR_MIN: unchanged
 
 
 def test_concurrent_calls_never_share_a_destination(small_blocks: None) -> None:

@@ -17,7 +17,7 @@ angle difference
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,7 +30,7 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
-from ._ops import LAZY, ArrayOps, GenericOps, Ops, ScalarOps, generic_in, lazy, other
+from ._ops import LAZY, ArrayOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
 from .quaternions import (
     _r_entries,
@@ -42,6 +42,9 @@ from .quaternions import (
     r2q,
 )
 from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["angdiff", "angdist", "qmean", "trmean"]
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import Any, TypeGuard
+from typing import TYPE_CHECKING, Any, TypeGuard
 
 import numpy as np
 
@@ -46,7 +46,6 @@ from ._ops import (
     F64,
     PI,
     ArrayOps,
-    GenericOps,
     Ops,
     ScalarOps,
     assemble,
@@ -65,6 +64,9 @@ from .rotations import (
     hom_entries,
     single_rotation_ok,
 )
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
 

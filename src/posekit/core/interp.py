@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from operator import mul
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,7 +32,6 @@ from ._ops import (
     LAZY,
     PI,
     ArrayOps,
-    GenericOps,
     Ops,
     ScalarOps,
     assemble,
@@ -57,6 +56,9 @@ from .rotations import (
     single_pose_ok,
     tol_text,
 )
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["qslerp", "trinterp"]
 

@@ -37,7 +37,7 @@ huge and tiny vectors
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -45,7 +45,6 @@ from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_wh
 from ._ops import (
     LAZY,
     ArrayOps,
-    GenericOps,
     Ops,
     ScalarOps,
     assemble,
@@ -75,6 +74,9 @@ from .rotations import (
     skewa,
     tol_text,
 )
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["screw2tw", "tr2adjoint", "trexp", "trjacl", "trjacr", "trlog", "tw2screw"]
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,7 +29,6 @@ from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
 from . import _kernels
 from ._ops import (
     LAZY,
-    GenericOps,
     any_args,
     as_points,
     assemble,
@@ -46,6 +45,9 @@ from ._ops import (
 )
 from .euler import fast_ok, rotation_in
 from .rotations import generic_rotation_in, hom_entries
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = [
     "q2r",

@@ -14,7 +14,7 @@ se(3) matrix
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,7 +27,6 @@ from .._checks import (
 )
 from ._ops import (
     LAZY,
-    GenericOps,
     assemble,
     blockwise,
     cols,
@@ -38,6 +37,9 @@ from ._ops import (
     stack_last,
     tracing,
 )
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["isrot", "rotx", "roty", "rotz", "skew", "skewa", "trnorm", "vex", "vexa"]
 

@@ -13,13 +13,16 @@ construction
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import GenericOps, blockwise, cols, generic_in, unit_rows
+from ._ops import blockwise, cols, generic_in, unit_rows
 from .euler import matrix_out
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["oa2r", "oa2tr"]
 
