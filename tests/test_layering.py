@@ -1,9 +1,23 @@
-"""The package's layers: imports point down, and `import posekit` stays light.
+"""The package's layers: imports point down, no private name crosses a module, and
+`import posekit` stays light.
 
-Layers, bottom up: ``_checks``; the core modules in their order; ``printing``; the classes;
-``plot``; the command line. A module may import its own layer's earlier modules and any
-lower layer at module level. Inside functions (lazy imports) and under ``TYPE_CHECKING``
-(never run) a class may also reach ``plot``, and anything may reach matplotlib or scipy.
+The layers, bottom up (:data:`LAYERS`), and what each may import at module level:
+
+- ``checks``: argument coercion and every validator (``_checks``), on NumPy alone;
+- ``ops``: the operations objects, assembly and input adapters, dispatch and blocking
+  (``core._ops``), the generic path (``core._generic``), the compiled kernels and Dask;
+  they may import ``checks``;
+- ``formulas``: the core modules, one per representation; they may import ``checks``,
+  ``ops`` and the formula modules before them;
+- ``printing``: the text forms; it may import everything below;
+- ``classes``: the shared base (``_pose``) and the pose classes; everything below;
+- ``front``: ``plot``, the command line and the package's public face.
+
+Within a layer a module may import the modules listed before it. Inside functions (lazy
+imports) and under ``TYPE_CHECKING`` (never run) anything may be reached, save ``plot``,
+which only the classes (and the front) may reach; matplotlib and scipy are imported only
+there. Private names (a leading underscore) stay in their module: what another module
+needs is public in the package (its module's name keeps the underscore).
 """
 
 from __future__ import annotations
@@ -17,38 +31,34 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "posekit"
 
-CORE = [
-    "core._kernel_source",
-    "core._kernels",
-    "core._ops",
-    "core._generic",
-    "core._dask",
-    "core.rotations",
-    "core.transforms",
-    "core.euler",
-    "core.rpy",
-    "core.quaternions",
-    "core.angvec",
-    "core.twovec",
-    "core.lie",
-    "core.interp",
-    "core.random",
-    "core.average",
-]
-ORDER = [
-    "_checks",
-    "core",
-    *CORE,
-    "printing",
-    "_pose",
-    "_rotations",
-    "_quaternion",
-    "quaternion",
-    "so3",
-    "se3",
-    "twist",
-]
-TOP = {"plot": 100, "_cli_report": 100.5, "cli": 101, "__main__": 102, "__init__": 103}
+LAYERS = {
+    "checks": ["_checks"],
+    "ops": [
+        "core",
+        "core._kernel_source",
+        "core._kernels",
+        "core._ops",
+        "core._generic",
+        "core._dask",
+    ],
+    "formulas": [
+        "core.rotations",
+        "core.transforms",
+        "core.euler",
+        "core.rpy",
+        "core.quaternions",
+        "core.angvec",
+        "core.twovec",
+        "core.lie",
+        "core.interp",
+        "core.random",
+        "core.average",
+    ],
+    "printing": ["printing"],
+    "classes": ["_pose", "_rotations", "_quaternion", "quaternion", "so3", "se3", "twist"],
+    "front": ["plot", "_cli_report", "cli", "__main__", "__init__"],
+}
+ORDER = [m for modules in LAYERS.values() for m in modules]
 THIRD_PARTY_OK = {
     "numpy",
     "__future__",
@@ -63,8 +73,6 @@ THIRD_PARTY_OK = {
 
 
 def rank(module: str) -> int:
-    if module in TOP:
-        return TOP[module]
     if module in ORDER:
         return ORDER.index(module)
     raise AssertionError(f"module posekit.{module} is not placed in a layer in {__file__}")
@@ -147,9 +155,32 @@ def test_imports_point_down(path: Path) -> None:
     for name, line in lazy:
         target = name[len("posekit.") :] if name.startswith("posekit.") else ""
         if target == "plot":
-            assert module in ORDER[ORDER.index("printing") + 1 :], (
+            assert module in LAYERS["classes"] + LAYERS["front"], (
                 f"posekit.{module} line {line} reaches posekit.plot"
             )
+
+
+def private_imports(path: Path) -> list[str]:
+    """``from posekit... import _name`` in a file (module-level or not), for a name that is
+    not a module: ``name (line)``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level == 0 and not (node.module or "").startswith("posekit"):
+            continue
+        for alias, target in zip(node.names, resolve(path, node), strict=True):
+            private = alias.name.startswith("_") and not alias.name.startswith("__")
+            if private and not target.endswith("." + alias.name) and target != alias.name:
+                found.append(f"{alias.name} (line {node.lineno})")
+    return found
+
+
+@pytest.mark.parametrize("path", FILES, ids=[module_name(p) for p in FILES])
+def test_no_private_name_crosses_modules(path: Path) -> None:
+    found = private_imports(path)
+    assert not found, f"posekit.{module_name(path)} imports private names: {', '.join(found)}"
 
 
 def test_import_posekit_is_light() -> None:

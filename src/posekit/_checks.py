@@ -45,7 +45,7 @@ _REAL_TYPES = frozenset({int, float, np.float64, np.float32, np.int64, np.int32}
 _UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 
 
-def _shape_str(shape: tuple[int, ...]) -> str:
+def shape_str(shape: tuple[int, ...]) -> str:
     return "(" + ", ".join(str(n) for n in shape) + ("," if len(shape) == 1 else "") + ")"
 
 
@@ -203,7 +203,7 @@ def as_shaped(
         expected = "(..., " + ", ".join(str(n) for n in trailing) + ")"
         if alt:
             expected += " or " + alt
-        raise ValueError(f"{name}: expected shape {expected}, got shape {_shape_str(a.shape)}")
+        raise ValueError(f"{name}: expected shape {expected}, got shape {shape_str(a.shape)}")
     return a
 
 
@@ -215,7 +215,7 @@ def as_rotation_part(x: object, name: str) -> FloatArray:
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         return a[..., :3, :3]
     raise ValueError(
-        f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {_shape_str(a.shape)}"
+        f"{name}: expected shape (..., 3, 3) or (..., 4, 4), got shape {shape_str(a.shape)}"
     )
 
 
@@ -275,7 +275,7 @@ def three(
             b = np.broadcast_arrays(*arrays)
         except ValueError:
             shapes = ", ".join(
-                f"{n} {_shape_str(a.shape)}" for n, a in zip(names, arrays, strict=True)
+                f"{n} {shape_str(a.shape)}" for n, a in zip(names, arrays, strict=True)
             )
             raise ValueError(f"{', '.join(names)}: shapes do not broadcast: {shapes}") from None
         dtype = np.result_type(*arrays)
@@ -294,7 +294,7 @@ def broadcast_shapes(
         return np.broadcast_shapes(a, b)
     except ValueError:
         raise ValueError(
-            f"{names[0]} and {names[1]}: batch shapes {_shape_str(a)} and {_shape_str(b)} "
+            f"{names[0]} and {names[1]}: batch shapes {shape_str(a)} and {shape_str(b)} "
             "do not broadcast"
         ) from None
 

@@ -39,7 +39,7 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, boolean, describe, finite_scalar
+from ._checks import FloatArray, boolean, describe, finite_scalar, shape_str
 from .core._ops import eager_foreign, eager_other, tracing
 from .core.random import batch_shape
 from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
@@ -316,7 +316,7 @@ def batch_broadcast(a: Any, b: Any, k: int, what: str, sa: Any, sb: Any) -> None
         np.broadcast_shapes(tuple(a.shape[: a.ndim - k]), tuple(b.shape[: b.ndim - k]))
     except ValueError:
         raise ValueError(
-            f"{what}: batch shapes {_shape_str(sa)} and {_shape_str(sb)} do not broadcast"
+            f"{what}: batch shapes {shape_str(sa)} and {shape_str(sb)} do not broadcast"
         ) from None
 
 
@@ -326,7 +326,7 @@ def _joined(xp: Any, objs: list[Any], k: int) -> Any:
     try:
         return xp.concat(parts, axis=0)
     except (ValueError, TypeError, RuntimeError):
-        shapes = ", ".join(_shape_str(p.shape) for p in objs)
+        shapes = ", ".join(shape_str(p.shape) for p in objs)
         raise ValueError(f"items: batch shapes {shapes} do not join along the first axis") from None
 
 
@@ -408,7 +408,7 @@ class Batched:
         except IndexError as exc:
             raise IndexError(
                 f"index {index!r} does not apply to a {type(self).__name__} of batch shape "
-                f"{_shape_str(self.shape)}: {exc}"
+                f"{shape_str(self.shape)}: {exc}"
             ) from None
         return type(self)._wrap(out)
 
@@ -454,7 +454,7 @@ class Batched:
         try:
             out = np.concatenate(parts, axis=0)
         except ValueError:
-            shapes = ", ".join(_shape_str(p.shape) for p in objs)
+            shapes = ", ".join(shape_str(p.shape) for p in objs)
             raise ValueError(
                 f"items: batch shapes {shapes} do not join along the first axis"
             ) from None
@@ -495,8 +495,8 @@ class Batched:
             np.broadcast_shapes(a.shape[: a.ndim - k], b.shape[: b.ndim - k])
         except ValueError:
             raise ValueError(
-                f"{what}: batch shapes {_shape_str(self.shape)} and "
-                f"{_shape_str(other.shape)} do not broadcast"
+                f"{what}: batch shapes {shape_str(self.shape)} and "
+                f"{shape_str(other.shape)} do not broadcast"
             ) from None
         return a, b
 
@@ -672,7 +672,7 @@ class Batched:
     def _repr_html_(self) -> str:
         title = type(self).__name__
         if self.shape:
-            title += f", batch shape {_shape_str(self.shape)}"
+            title += f", batch shape {shape_str(self.shape)}"
         return f"<pre>{title}\n{str(self).translate(_HTML_ESCAPES)}</pre>"
 
     def __reduce__(self) -> tuple[Any, ...]:

@@ -21,7 +21,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe
+from ._checks import FloatArray, as_real, as_shaped, describe, shape_str
 from ._pose import (
     Batched,
     check_flag,
@@ -59,8 +59,8 @@ def _foreign_joined(xp: Any, s: object, v: object, check: bool) -> Any:
             np.broadcast_shapes(tuple(a.shape), tuple(b.shape[:-1]))
         except ValueError:
             raise ValueError(
-                f"s and v: batch shapes {_shape_str(tuple(a.shape))} and "
-                f"{_shape_str(tuple(b.shape[:-1]))} do not broadcast"
+                f"s and v: batch shapes {shape_str(tuple(a.shape))} and "
+                f"{shape_str(tuple(b.shape[:-1]))} do not broadcast"
             ) from None
     return ops.out(ops.stack([a, b[..., 0], b[..., 1], b[..., 2]]), 1)
 
@@ -74,7 +74,7 @@ def foreign_quaternions(x: Any, xp: Any, check: bool, atol: float | None) -> tup
     if not shape or shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(shape)}"
+            f"got shape {shape_str(shape)}"
         )
     a, ops = generic_in(x, xp, "q", (4,), finite=check)
     return own(ops.out(a, 1)), False
@@ -110,7 +110,7 @@ def _joined(s: object, v: object, check: bool) -> FloatArray:
         batch = np.broadcast_shapes(a.shape, b.shape[:-1])
     except ValueError:
         raise ValueError(
-            f"s and v: batch shapes {_shape_str(a.shape)} and {_shape_str(b.shape[:-1])} "
+            f"s and v: batch shapes {shape_str(a.shape)} and {shape_str(b.shape[:-1])} "
             "do not broadcast"
         ) from None
     out = np.empty((*batch, 4), dtype=np.result_type(a, b))
@@ -152,7 +152,7 @@ def quaternion_data(
     if a.ndim < 1 or a.shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(a.shape)}"
+            f"got shape {shape_str(a.shape)}"
         )
     return owned_copy(a, x), False
 
@@ -258,7 +258,7 @@ class Quaternion(Batched):
         except (ValueError, RuntimeError):  # RuntimeError: torch's broadcasting error
             raise ValueError(
                 f"{describe(self)} {op} {describe(other)}: batch shapes "
-                f"{_shape_str(self.shape)} and {_shape_str(other.shape)} do not broadcast"
+                f"{shape_str(self.shape)} and {shape_str(other.shape)} do not broadcast"
             ) from None
         return out
 

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, describe
+from ._checks import FloatArray, describe, shape_str
 from ._pose import Batched, like
 from .core._ops import eager_other
 from .core.angvec import angvec2r, angvec2tr, tr2angvec
@@ -66,7 +66,7 @@ def points_error(exc: ValueError, points: object, name: str = "points") -> Value
             shape = None
     if shape is not None and len(shape) == 2 and shape[0] == 3 and shape[1] != 3:
         return ValueError(
-            f"points: expected shape (..., 3), got shape {_shape_str(tuple(shape))}; "
+            f"points: expected shape (..., 3), got shape {shape_str(tuple(shape))}; "
             "points are rows: pass P.T"
         )
     text = str(exc)

@@ -26,7 +26,7 @@ from typing import Any, ClassVar, TypeVar, overload
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, as_shaped, describe
+from ._checks import FloatArray, as_shaped, describe, shape_str
 from ._pose import (
     Batched,
     batch_broadcast,
@@ -108,7 +108,7 @@ def foreign_matrices(
     shape = tuple(getattr(x, "shape", ()))
     if len(shape) < 2 or shape[-2:] != trail:
         want = f"(..., {trail[0]}, {trail[1]})"
-        raise ValueError(f"{name}: expected shape {want}, got shape {_shape_str(shape)}")
+        raise ValueError(f"{name}: expected shape {want}, got shape {shape_str(shape)}")
     if not check:
         a, _ = generic_in(x, xp, name, trail, finite=False)
         return own(a)
@@ -207,8 +207,8 @@ class MatrixPose(Rotations):
                     out = a @ b
                 except ValueError:
                     raise ValueError(
-                        f"{cls.__name__} * {cls.__name__}: batch shapes {_shape_str(self.shape)} "
-                        f"and {_shape_str(other.shape)} do not broadcast"
+                        f"{cls.__name__} * {cls.__name__}: batch shapes {shape_str(self.shape)} "
+                        f"and {shape_str(other.shape)} do not broadcast"
                     ) from None
             out.setflags(write=False)
             obj = _new(cls)
@@ -248,7 +248,7 @@ class MatrixPose(Rotations):
                 "(a Twist3 maps to SE3 with tw.exp())"
             )
         shape = getattr(x, "shape", None)
-        got = _shape_str(tuple(shape) if shape is not None else np.shape(x))  # type: ignore[call-overload]
+        got = shape_str(tuple(shape) if shape is not None else np.shape(x))  # type: ignore[call-overload]
         return ValueError(f"x: expected shape {shapes} for {cls.__name__}, got shape {got}")
 
     @classmethod

@@ -31,12 +31,12 @@ import numpy as np
 from ._checks import (
     FAST_SCALARS,
     FloatArray,
-    _shape_str,
     as_real,
     as_shaped,
     broadcast_shapes,
     describe,
     raise_where,
+    shape_str,
 )
 from ._pose import Batched, own, owned_copy, real_scalar
 from .core._ops import eager_other, generic_in, tracing
@@ -93,7 +93,7 @@ def _foreign_twists(x: Any, xp: Any) -> Any:
         return ops.out(vexa(a), 1)
     raise ValueError(
         "S: expected shape (..., 6) (twists) or (..., 4, 4) (se(3) matrices), got shape "
-        f"{_shape_str(shape)}"
+        f"{shape_str(shape)}"
     )
 
 
@@ -118,7 +118,7 @@ def _twist_data(x: object) -> FloatArray:
         return vexa(a)
     raise ValueError(
         "S: expected shape (..., 6) (twists) or (..., 4, 4) (se(3) matrices), got shape "
-        f"{_shape_str(a.shape)}"
+        f"{shape_str(a.shape)}"
     )
 
 

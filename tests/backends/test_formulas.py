@@ -16,7 +16,7 @@ FORMULAS = {
     "rotations.py": ("_rx", "_ry", "_rz", "hom_entries", "skew_entries", "_gram_det"),
     "angvec.py": ("rodrigues",),
     "quaternions.py": (
-        "_r_entries",
+        "r_entries",
         "_k_diagonal",
         "_k_column",
         "shepperd_select",

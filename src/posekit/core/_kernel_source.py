@@ -1,7 +1,7 @@
 """The source of the compiled kernels, generated from the formula functions, and its loading.
 
 No maths lives here. For each kernel, :func:`source` copies the formula functions
-(``_r_entries``, ``shepperd_select``, ``_hamilton``, the Euler plans' methods, ...) with
+(``r_entries``, ``shepperd_select``, ``_hamilton``, the Euler plans' methods, ...) with
 :func:`inspect.getsource` and rewrites them mechanically (:class:`_Rewrite`: the ``ops``
 argument becomes a module-level namespace of the :class:`~posekit.core._ops.ScalarOps`
 functions, also copied; a float literal ``c`` becomes ``F(c)``, so that a float32 kernel
@@ -63,7 +63,7 @@ def _formulas() -> list[Any]:
     return [
         transforms._inverse_entries,
         transforms.product_entries,
-        quaternions._r_entries,
+        quaternions.r_entries,
         quaternions.shepperd_select,
         quaternions._hamilton,
         quaternions._rotate,
@@ -74,7 +74,7 @@ def _formulas() -> list[Any]:
     ]
 
 
-def _plans() -> dict[str, Any]:
+def plans() -> dict[str, Any]:
     """The twelve intrinsic Euler plans (extrinsic sequences use them reversed)."""
     from .euler import plan
 
@@ -95,7 +95,7 @@ def source(float_type: str) -> str:
         _copy(getattr(ScalarOps, attr), f"_ops_{attr}", done, consts)
     for f in _formulas():
         _copy(f, f.__name__, done, consts)
-    for seq, p in _plans().items():
+    for seq, p in plans().items():
         for method in ("matrix", "extract"):
             _copy(getattr(type(p), method), f"{method}_{seq}", done, consts, p)
     head = [
@@ -107,7 +107,7 @@ def source(float_type: str) -> str:
         *(f"{k} = F({v!r})" for k, v in sorted(consts.items())),
     ]
     bodies = dict(_LOOPS)
-    for seq in _plans():
+    for seq in plans():
         bodies[f"mat_{seq}"] = _MATRIX.replace("PLAN", f"matrix_{seq}")
         bodies[f"ang_{seq}"] = _ANGLES.replace("PLAN", f"extract_{seq}")
     loops = [
@@ -435,7 +435,7 @@ _LOOPS = {
         if not (lo <= n2 <= hi):
             bad += 1
             continue
-        e = _r_entries(w, x, y, z, F(2.0) / n2)
+        e = r_entries(w, x, y, z, F(2.0) / n2)
         for j in range(9):
             out[i, j // 3, j % 3] = e[j]
     return bad

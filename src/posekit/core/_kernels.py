@@ -154,9 +154,9 @@ def _seq(p: Any) -> str:
     """The intrinsic sequence of the Euler plan ``p`` (an extrinsic one's is reversed)."""
     names = _STATE.get("plans")
     if names is None:
-        from ._kernel_source import _plans
+        from ._kernel_source import plans
 
-        names = _STATE["plans"] = {(v.read, v.third, v.proper): k for k, v in _plans().items()}
+        names = _STATE["plans"] = {(v.read, v.third, v.proper): k for k, v in plans().items()}
     return str(names[p.read, p.third, p.proper])
 
 

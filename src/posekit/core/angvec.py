@@ -40,7 +40,7 @@ from ._ops import (
     stack_last,
 )
 from .euler import fast_ok, matrix_out
-from .quaternions import _shepperd_single, generic_shepperd, shepperd
+from .quaternions import generic_shepperd, shepperd, shepperd_single
 from .rotations import generic_rotation_in
 
 __all__ = ["angvec2r", "angvec2tr", "tr2angvec"]
@@ -224,7 +224,7 @@ def tr2angvec(
     """
     r = single_entries(R)
     if type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
-        w, x, y, z = _shepperd_single(r)
+        w, x, y, z = shepperd_single(r)
         n2 = x * x + y * y + z * z
         if n2 >= 1e-280:
             n = math.sqrt(n2)

@@ -33,13 +33,13 @@ from .._checks import (
 from ._ops import LAZY, ArrayOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
 from .quaternions import (
-    _r_entries,
-    _x_quat,
     generic_shepperd,
     generic_shepperd_array,
     q2r,
     qunit,
     r2q,
+    r_entries,
+    x_quat,
 )
 from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
 
@@ -123,7 +123,7 @@ def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple
 
 
 def _x_qmean(xp: Any, q: object, weights: object = None, axis: object = None) -> Any:
-    c, n2, ops = _x_quat(xp, q)
+    c, n2, ops = x_quat(xp, q)
     f = ops.inv_norm(n2)
     return ops.out(_x_qmean_of(ops, ops.stack([e * f for e in c]), weights, axis)[0], 1)
 
@@ -133,7 +133,7 @@ def _x_trmean(xp: Any, T: object, weights: object = None, axis: object = None) -
     q = generic_shepperd_array(r, ops)
     m, w, axes = _x_qmean_of(ops, q, weights, axis)
     w0, x0, y0, z0 = (m[..., k] for k in range(4))
-    e = _r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))
+    e = r_entries(w0, x0, y0, z0, 2.0 / (w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0))
     if a.shape[-1] == 3:
         return ops.out(ops.assemble(e, 3), 2)
     t = [xp.sum(w * a[..., k, 3], axis=axes) / xp.sum(w, axis=axes) for k in range(3)]

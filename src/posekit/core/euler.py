@@ -88,7 +88,7 @@ def _zyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[
     )
 
 
-def _xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
+def xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
     """Entries of ``Rx(a) Ry(b) Rz(c)``."""
     cs = c1 * s2
     ss = s1 * s2
@@ -111,7 +111,7 @@ def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any,
     return a, xp.atan2(sb, r33), c
 
 
-def _xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+def xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
     """Angles of ``Rx(a) Ry(b) Rz(c)``, b in [-pi/2, pi/2]; at lock a = 0 (or c = 0)."""
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     if not zero_last:
@@ -144,8 +144,8 @@ class _Plan:
         for idx, (src, sign) in enumerate(self.read):
             write[src] = (idx, sign)
         self.write = tuple(write)
-        self.entries = _zyz_entries if self.proper else _xyz_entries
-        self.angles = _zyz_angles if self.proper else _xyz_angles
+        self.entries = _zyz_entries if self.proper else xyz_entries
+        self.angles = _zyz_angles if self.proper else xyz_angles
 
     def matrix(self, a: Any, b: Any, c: Any, xp: Ops) -> tuple[Any, ...]:
         if self.third < 0:
@@ -294,7 +294,7 @@ for _t in (np.float32, np.float64):
     _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 4.0 * float(np.finfo(_t).eps)
 
 
-_TOL64 = _LOCK_TOL[np.float64]
+TOL64 = _LOCK_TOL[np.float64]
 
 
 def x_angles_in(
@@ -366,7 +366,7 @@ def three_floats(args: tuple[object, ...]) -> bool:
         return False
 
 
-def _single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
+def single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
     """A canonical sequence's 3x3 matrix at three Python-float angles."""
     cos, sin = math.cos, math.sin
     e = entries_of(cos(a), sin(a), cos(b), sin(b), cos(c), sin(c))
@@ -411,7 +411,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     True
     """
     if type(unit) is str and unit == "rad" and three_floats(angles):
-        return _single_matrix(_zyz_entries, *angles)
+        return single_matrix(_zyz_entries, *angles)
     return _eul(angles, unit, False)
 
 
@@ -487,7 +487,7 @@ def tr2eul(
     """
     r = single_entries(R)
     if flip is False and type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
-        return np.array(_zyz_angles(r, False, _TOL64, ScalarOps))
+        return np.array(_zyz_angles(r, False, TOL64, ScalarOps))
     return _tr2eul(R, boolean(flip, "flip"), unit, check, atol)
 
 

@@ -40,13 +40,13 @@ from ._ops import (
     other,
 )
 from .quaternions import (
-    _r_entries,
-    _shepperd_single,
-    _x_quat,
     generic_shepperd,
     q2r,
     r2q,
+    r_entries,
+    shepperd_single,
     unit_quaternion,
+    x_quat,
 )
 from .rotations import (
     check_poses,
@@ -83,15 +83,15 @@ def _single(e0: list[float] | None, e1: list[float], n: int, t: float) -> FloatA
     """trinterp of one pair of float64 matrices (flat entries, ``n`` = 3 or 4; ``e0`` None
     for the identity) at one fraction, on Python floats."""
     rot = (0, 1, 2, 4, 5, 6, 8, 9, 10) if n == 4 else tuple(range(9))
-    q0 = _shepperd_single([e0[i] for i in rot]) if e0 is not None else [1.0, 0.0, 0.0, 0.0]
-    q1 = _shepperd_single([e1[i] for i in rot])
+    q0 = shepperd_single([e0[i] for i in rot]) if e0 is not None else [1.0, 0.0, 0.0, 0.0]
+    q1 = shepperd_single([e1[i] for i in rot])
     if sum(map(mul, q0, q1)) < 0.0:
         q1 = [-x for x in q1]
     d = math.sqrt(sum((x - y) ** 2 for x, y in zip(q0, q1, strict=True)))
     omega = 2.0 * math.atan2(d, math.sqrt(sum((x + y) ** 2 for x, y in zip(q0, q1, strict=True))))
     w0, w1 = _weights(omega, t, ScalarOps)
     q = [w0 * x + w1 * y for x, y in zip(q0, q1, strict=True)]
-    r = _r_entries(q[0], q[1], q[2], q[3], 2.0 / sum(map(mul, q, q)))
+    r = r_entries(q[0], q[1], q[2], q[3], 2.0 / sum(map(mul, q, q)))
     if n == 3:
         return assemble(r, None, 3, np.float64)
     p0 = (e0[3], e0[7], e0[11]) if e0 is not None else (0.0, 0.0, 0.0)
@@ -109,7 +109,7 @@ def _flat(T: object) -> list[float] | None:
 
 
 def _x_unit(xp: Any, q: object, name: str) -> tuple[list[Any], GenericOps]:
-    c, n2, ops = _x_quat(xp, q, name)
+    c, n2, ops = x_quat(xp, q, name)
     f = ops.inv_norm(n2)
     return [e * f for e in c], ops
 
@@ -242,7 +242,7 @@ def _x_trinterp(xp: Any, T0: object, T1: object, s: object = None) -> Any:
     t = _x_fraction(xp, s, ops)
     q = slerp_components(generic_shepperd(r0, ops), generic_shepperd(r1, ops), t, ops, True)
     w, x, y, z = q
-    e = _r_entries(w, x, y, z, 2.0 / (w * w + x * x + y * y + z * z))
+    e = r_entries(w, x, y, z, 2.0 / (w * w + x * x + y * y + z * z))
     if n == 4:
         p = tuple((1.0 - t) * a0[..., k, 3] + t * a1[..., k, 3] for k in range(3))
         e = hom_entries(e, p)

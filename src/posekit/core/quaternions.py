@@ -91,7 +91,7 @@ def _nonzero(n2: Any, batch: tuple[int, ...] | None, name: str) -> None:
 # -- rotation matrix <-> quaternion ------------------------------------------------
 
 
-def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
+def r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
     """Entries of R(q) for a quaternion scaled by ``s = 2 / |q|²``."""
     xs, ys, zs = x * s, y * s, z * s
     wx, wy, wz = w * xs, w * ys, w * zs
@@ -104,7 +104,7 @@ def _r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
-def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, GenericOps]:
+def x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, GenericOps]:
     """Components of ``q`` (namespace ``xp``), ``|q|²`` with zero refused, and the ops,
     for formulas that do not depend on ``|q|``: ``q`` is rescaled where ``|q|²`` is not a
     normal number (:meth:`GenericOps.scale_free`)."""
@@ -117,8 +117,8 @@ def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, Generi
 
 
 def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
-    (w, x, y, z), n2, ops = _x_quat(xp, q)
-    e = _r_entries(w, x, y, z, 2.0 / n2)
+    (w, x, y, z), n2, ops = x_quat(xp, q)
+    e = r_entries(w, x, y, z, 2.0 / n2)
     if hom:
         return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
     return ops.out(ops.assemble(e, 3), 2)
@@ -133,7 +133,7 @@ def _q2r(q: object, hom: bool) -> FloatArray:
     c, batch, dtype = quat_in(q)
     (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, "q")
-    e = _r_entries(w, x, y, z, 2.0 / n2)
+    e = r_entries(w, x, y, z, 2.0 / n2)
     if hom:
         return assemble(hom_entries(e, (0.0, 0.0, 0.0)), batch, 4, dtype)
     return assemble(e, batch, 3, dtype)
@@ -170,7 +170,7 @@ def q2r(q: object) -> FloatArray:
         w, x, y, z = e
         n2 = w * w + x * x + y * y + z * z
         if 1e-280 <= n2 <= 1e280:
-            return np.array(_r_entries(w, x, y, z, 2.0 / n2)).reshape(3, 3)
+            return np.array(r_entries(w, x, y, z, 2.0 / n2)).reshape(3, 3)
     return _q2r(q, False)
 
 
@@ -217,7 +217,7 @@ def _k_column(i: int, r: Any) -> tuple[Any, Any, Any, Any]:
     return r21 - r12, r13 + r31, r23 + r32, 1.0 - r11 - r22 + r33
 
 
-def _shepperd_single(r: list[float]) -> list[float]:
+def shepperd_single(r: list[float]) -> list[float]:
     # the largest diagonal entry of K, as argmax picks it (ties to the lower index)
     r11, r22, r33 = r[0], r[4], r[8]
     t = r11 + r22 + r33
@@ -294,7 +294,7 @@ def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArr
     """
     r = single_entries(R)
     if fast_ok(r, check, atol):
-        return np.array(_shepperd_single(r))
+        return np.array(shepperd_single(r))
     return _r2q(R, check, atol)
 
 
@@ -370,7 +370,7 @@ def shepperd(
     ``check`` and ``atol`` as for :func:`r2q`."""
     r = single_entries(R)
     if fast_ok(r, check, atol):
-        return _shepperd_single(r), None, np.float64
+        return shepperd_single(r), None, np.float64
     r, batch, dtype, _ = rotation_in(R, name, check, atol)
     q = _shepperd_batch(r, batch or (), dtype)
     return [q[..., k] for k in range(4)], batch, dtype
@@ -507,7 +507,7 @@ def qnorm(q: object) -> Any:
 
 
 def _x_qunit(xp: Any, q: object) -> Any:
-    (w, x, y, z), n2, ops = _x_quat(xp, q)
+    (w, x, y, z), n2, ops = x_quat(xp, q)
     s = ops.inv_norm(n2)
     return ops.out(ops.stack((w * s, x * s, y * s, z * s)), 1)
 
@@ -629,7 +629,7 @@ def _rotate(q: Any, v: Any, s: Any) -> tuple[Any, ...]:
 
 
 def _x_qvmul(xp: Any, q: object, v: object) -> Any:
-    qe, n2, ops = _x_quat(xp, q)
+    qe, n2, ops = x_quat(xp, q)
     b, o2 = generic_in(v, xp, "v", (3,))
     ops.merge(o2)
     return ops.out(ops.stack(_rotate(qe, cols(b, 3), 2.0 / n2)), 1)

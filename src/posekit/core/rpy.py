@@ -21,11 +21,8 @@ from .._checks import FloatArray, unit_factor
 from . import _kernels
 from ._ops import ScalarOps, blockwise, float64_args, single_entries
 from .euler import (
-    _TOL64,
+    TOL64,
     XYZ,
-    _single_matrix,
-    _xyz_angles,
-    _xyz_entries,
     angles_in,
     angles_out,
     fast_ok,
@@ -34,10 +31,13 @@ from .euler import (
     order_choice,
     plan,
     rotation_in,
+    single_matrix,
     three_floats,
     x_angles_in,
     x_angles_out,
     x_lock_tol,
+    xyz_angles,
+    xyz_entries,
 )
 from .rotations import generic_rotation_in
 
@@ -111,7 +111,7 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
         and unit == "rad"
         and three_floats(angles)
     ):
-        return _single_matrix(_xyz_entries, *angles)
+        return single_matrix(xyz_entries, *angles)
     return _rpy(angles, order, unit, False)
 
 
@@ -190,7 +190,7 @@ def tr2rpy(
     if xyz and type(unit) is str and unit == "rad":
         r = single_entries(R)
         if fast_ok(r, check, atol):
-            return np.array(_xyz_angles(r, False, _TOL64, ScalarOps))
+            return np.array(xyz_angles(r, False, TOL64, ScalarOps))
     return _tr2rpy(R, xyz, unit, check, atol)
 
 
