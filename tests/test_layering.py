@@ -3,7 +3,8 @@
 
 The layers, bottom up (:data:`LAYERS`), and what each may import at module level:
 
-- ``checks``: argument coercion and every validator (``_checks``), on NumPy alone;
+- ``checks``: argument coercion and every validator (``_checks``; the validity of poses,
+  tolerances and the rotation test, in ``_checks.poses``), on NumPy alone;
 - ``ops``: the operations objects, assembly and input adapters, dispatch and blocking
   (``core._ops``), the generic path (``core._generic``), the compiled kernels and Dask;
   they may import ``checks``;
@@ -32,7 +33,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "posekit"
 
 LAYERS = {
-    "checks": ["_checks"],
+    "checks": ["_checks", "_checks.poses"],
     "ops": [
         "core",
         "core._kernel_source",
@@ -219,3 +220,23 @@ def test_numpy_paths_never_import_the_generic_path() -> None:
         [sys.executable, "-c", NUMPY_CALLS], capture_output=True, text=True, check=True
     )
     assert out.stdout.split()[-1] == "False", out.stdout
+
+
+def validators(path: Path) -> list[str]:
+    """Module-level functions of a file named as validators (``check...``, ``_check...``,
+    ``raise_...``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return [
+        f"{n.name} (line {n.lineno})"
+        for n in tree.body
+        if isinstance(n, ast.FunctionDef) and n.name.lstrip("_").startswith(("check", "raise_"))
+    ]
+
+
+@pytest.mark.parametrize("path", FILES, ids=[module_name(p) for p in FILES])
+def test_validators_live_in_checks(path: Path) -> None:
+    """Every validator is in ``_checks`` (its room): other modules call them."""
+    if module_name(path).split(".")[0] == "_checks":
+        return
+    found = validators(path)
+    assert not found, f"posekit.{module_name(path)} defines validators: {', '.join(found)}"

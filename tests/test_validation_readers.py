@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 import posekit as pk
 from posekit import SO3, UnitQuaternion
+from posekit._checks import poses
 from posekit.core._ops import BLOCK
 from strategies import adversarial_rotations, hom, rotations
 
@@ -217,7 +218,7 @@ def test_many_six_digit_printouts_are_rotations() -> None:
     R = pk.rand_r(20251215, 20_000)
     for printed in (np.round(R, 6), np.array([float(f"{x:.5e}") for x in R.ravel()])):
         printed = printed.reshape(R.shape)
-        err, _ = pk.core.rotations.rotation_error(printed)
+        err, _ = poses.rotation_error(printed)
         assert float(err.max()) > 1.5e-6  # near the worst case
         assert float(np.mean(err > 1e-6)) > 0.15
         _accepted_everywhere(printed)
@@ -246,7 +247,7 @@ def test_a_matrix_1e3_off_is_refused(dtype: type, rng: np.random.Generator) -> N
     R = pk.rand_r(rng, 100)
     S = rng.normal(size=(100, 3, 3))
     off = (R @ (np.eye(3) + 5e-4 * (S + np.swapaxes(S, -1, -2)) / 2)).astype(dtype)
-    err, _ = pk.core.rotations.rotation_error(off)
+    err, _ = poses.rotation_error(off)
     assert float(err.min()) > 1e-4
     assert not np.any(pk.isrot(off))
     for f, name in READERS.values():
@@ -257,7 +258,7 @@ def test_a_matrix_1e3_off_is_refused(dtype: type, rng: np.random.Generator) -> N
 
 
 def test_default_tolerances() -> None:
-    rot = pk.core.rotations
+    rot = poses
     assert rot.default_atol(np.zeros(3), None) == 2e-6
     assert rot.default_atol(np.zeros(3, np.float32), None) == 1e-4
     assert rot.close_atol(np.zeros(3), None) == 1e-10

@@ -14,11 +14,12 @@ from typing import Any
 import numpy as np
 
 from ._checks import FloatArray, unit_factor
+from ._checks.poses import ATOL64, rotation_error
 from .core.angvec import tr2angvec
 from .core.euler import lock_tol, tr2eul
 from .core.lie import trlog
 from .core.quaternions import q2xyzw, r2q
-from .core.rotations import ATOL64, isrot, rotation_error, trnorm
+from .core.rotations import isrot, trnorm
 from .core.rpy import tr2rpy
 from .core.transforms import t2r
 

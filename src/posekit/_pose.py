@@ -39,11 +39,10 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, boolean, describe, finite_scalar, shape_str
+from ._checks import FloatArray, describe, finite_scalar, shape_str
+from ._checks.poses import close_atol
 from .core._ops import eager_foreign, eager_other, tracing
 from .core.random import batch_shape
-from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
-from .core.rotations import close_atol
 from .printing import SupportsWrite
 
 _B = TypeVar("_B", bound="Batched")
@@ -133,22 +132,6 @@ def real_scalar(value: object, name: str) -> float:
         raise ValueError(
             f"{name}: expected a finite number, got an integer too large for a float"
         ) from None
-
-
-def check_flag(check: object) -> bool:
-    """The ``check=`` option of a constructor: a bool (:func:`~posekit._checks.boolean`)."""
-    if check is True or check is False:
-        return check
-    return boolean(check, "check")
-
-
-def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
-    """Index of the first true element of ``bad`` and its text for a message."""
-    b = np.asarray(bad)
-    if b.ndim == 0:
-        return (), ""
-    i = tuple(int(k) for k in np.argwhere(b)[0])
-    return i, f" (at batch index {i})"
 
 
 # -- arrays of other libraries ------------------------------------------------------------

@@ -21,21 +21,13 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ._checks import FloatArray, as_real, as_shaped, describe, shape_str
-from ._pose import (
-    Batched,
-    check_flag,
-    first_bad,
-    is_scipy_rotation,
-    own,
-    owned_copy,
-    real_scalar,
-    stacked,
-)
+from ._checks import FloatArray, as_real, as_shaped, check_flag, describe, shape_str
+from ._checks.poses import check_unit
+from ._pose import Batched, is_scipy_rotation, own, owned_copy, real_scalar, stacked
 from ._rotations import NUMBERS, POINTS, Rotations
 from .core._ops import eager_foreign, eager_other, generic_in, tracing
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
-from .core.rotations import default_atol, generic_tol
+from .core.rotations import generic_tol
 
 __all__ = ["Quaternion"]
 
@@ -449,7 +441,7 @@ class Quaternion(Batched):
     def R(self) -> FloatArray:
         """The rotation matrices :func:`~posekit.q2r`, shape ``(..., 3, 3)``, of quaternions of
         unit norm (to within the default tolerance; else a ``ValueError``: use ``q.unit().R``)."""
-        check_unit(self._data, None, "q.R")
+        check_unit(self._data, qnorm(self._data), None, "q.R")
         return q2r(self._data)
 
     def plot(self, **kwargs: Any) -> Any:
@@ -477,20 +469,3 @@ class Quaternion(Batched):
         from .plot import trplot
 
         return trplot(self.R, **kwargs)
-
-
-def check_unit(q: FloatArray, atol: float | None, name: str = "q") -> None:
-    """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``."""
-    tol = default_atol(q, atol)
-    n = np.asarray(qnorm(q))
-    if np.any(n == 0.0):
-        raise ValueError(
-            f"{name}: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}"
-        )
-    bad = np.abs(n - 1.0) > tol
-    if np.any(bad):
-        i, where = first_bad(bad)
-        raise ValueError(
-            f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
-            f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
-        )

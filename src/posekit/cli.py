@@ -39,11 +39,12 @@ from typing import Any, NoReturn
 import numpy as np
 
 from ._checks import FloatArray
+from ._checks.poses import rotation_error
 from ._cli_report import ATOL, NEAR, as_json, num, report, text
 from .core.angvec import angvec2tr
 from .core.euler import eul2tr
 from .core.quaternions import q2tr, qnorm
-from .core.rotations import isrot, rotation_error, trnorm
+from .core.rotations import isrot, trnorm
 from .core.rpy import rpy2tr
 from .core.transforms import transl, trotx, troty, trotz
 from .core.twovec import oa2tr

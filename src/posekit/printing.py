@@ -8,11 +8,11 @@ from typing import Protocol, overload
 
 import numpy as np
 
-from ._checks import as_real, boolean, choice, unit_factor
+from ._checks import as_real, boolean, check_fmt, choice, unit_factor
+from ._checks.poses import check_poses, default_atol
 from .core.angvec import tr2angvec
 from .core.euler import tr2eul
 from .core.quaternions import r2q
-from .core.rotations import check_poses, default_atol
 from .core.rpy import tr2rpy
 
 __all__ = ["trprint"]
@@ -38,20 +38,6 @@ STDOUT = _Stdout()
 
 def _fmt(values: Iterable[float], fmt: str) -> str:
     return ", ".join(fmt.format(float(v) + 0.0) for v in values)
-
-
-def _check_fmt(fmt: object) -> str:
-    if not isinstance(fmt, str):
-        raise TypeError(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
-    try:
-        shows_value = fmt.format(1.0) != fmt.format(2.0)
-    except (ValueError, IndexError, KeyError, TypeError, AttributeError) as exc:
-        raise ValueError(
-            f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r} ({exc})"
-        ) from None
-    if not shows_value:
-        raise ValueError(f"fmt: expected a format string that shows the number, got {fmt!r}")
-    return fmt
 
 
 def _orientations(R: np.ndarray, orient: str, unit: str, fmt: str) -> list[str]:
@@ -172,7 +158,7 @@ def trprint(
         raise TypeError(f"file: expected a file-like object with write() or None, got {file!r}")
     orient = choice(orient, "orient", ORIENTS)
     unit_factor(unit)
-    fmt = _check_fmt(fmt)
+    fmt = check_fmt(fmt)
     a = as_real(T, "T", convert_foreign=True)
     if a.ndim < 2 or a.shape[-2:] not in ((3, 3), (4, 4)):
         raise ValueError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got shape {a.shape}")

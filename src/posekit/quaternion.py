@@ -24,14 +24,10 @@ from typing import Any, overload
 
 import numpy as np
 
-from ._checks import FloatArray, as_shaped, describe, unit_factor
-from ._pose import (
-    Batched,
-    check_flag,
-    made_like,
-    scipy_rotation,
-)
-from ._quaternion import Quaternion, check_unit, foreign_unit, quaternion_data, real_number
+from ._checks import FloatArray, as_shaped, check_flag, describe, unit_factor
+from ._checks.poses import check_unit
+from ._pose import Batched, made_like, scipy_rotation
+from ._quaternion import Quaternion, foreign_unit, quaternion_data, real_number
 from ._rotations import (
     POINTS,
     Rotations,
@@ -49,6 +45,7 @@ from .core.quaternions import (
     q2tr,
     q2xyzw,
     qconj,
+    qnorm,
     qqmul,
     qvmul,
     r2q,
@@ -84,7 +81,7 @@ def _unit_data(x: object, v: object, check: bool, atol: float | None) -> FloatAr
     if check and not unit:
         if type(data) is not np.ndarray:
             return foreign_unit(data, atol)
-        check_unit(data, atol)
+        check_unit(data, qnorm(data), atol)
     return data
 
 

@@ -27,12 +27,12 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, made_like, own, stacked
+from ._checks import FloatArray, as_shaped, check_flag, describe
+from ._checks.poses import check_rotations, check_transforms
+from ._pose import Batched, made_like, own, stacked
 from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
-from .core.rotations import default_atol
 from .core.transforms import r2t, rt2tr, t2r, transl, trinv
 from .quaternion import UnitQuaternion
 from .so3 import SO3, MatrixPose, matrix_data
@@ -43,24 +43,6 @@ __all__ = ["SE3"]
 def _item(a: Any) -> Any:
     """``a[()]`` (a NumPy scalar for one pose); other libraries' arrays as they are."""
     return a[()] if type(a) is np.ndarray else a
-
-
-def check_transforms(T: FloatArray, name: str, atol: float | None) -> None:
-    """Raise ``ValueError``, saying by how much, unless every T is a rigid transform."""
-    tol = default_atol(T, atol)
-    if T.ndim == 2:
-        b0, b1, b2, b3 = T[3].tolist()
-        if max(abs(b0), abs(b1), abs(b2), abs(b3 - 1.0)) <= tol:
-            check_rotations(T[:3, :3], name, atol, "a rigid transform with a rotation part")
-            return
-    last = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], dtype=T.dtype)).max(axis=-1)
-    if np.any(last > tol):
-        i, where = first_bad(last > tol)
-        raise ValueError(
-            f"{name}: expected a rigid transform with bottom row (0, 0, 0, 1), got bottom row "
-            f"{T[i][3].tolist()} (max error {float(last[i]):.3g} > {tol:g}){where}"
-        )
-    check_rotations(T[..., :3, :3], name, atol, "a rigid transform with a rotation part")
 
 
 def _rotation_in(R: object, check: bool, atol: float | None) -> FloatArray:

@@ -26,12 +26,11 @@ from typing import Any, ClassVar, TypeVar, overload
 
 import numpy as np
 
-from ._checks import FloatArray, as_shaped, describe, shape_str
+from ._checks import FloatArray, as_shaped, check_flag, describe, shape_str
+from ._checks.poses import check_rotations
 from ._pose import (
     Batched,
     batch_broadcast,
-    check_flag,
-    check_rotations,
     is_scipy_rotation,
     made_like,
     own,

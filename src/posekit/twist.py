@@ -38,10 +38,11 @@ from ._checks import (
     raise_where,
     shape_str,
 )
+from ._checks.poses import check_se3
 from ._pose import Batched, own, owned_copy, real_scalar
 from .core._ops import eager_other, generic_in, tracing
 from .core.lie import screw2tw, tr2adjoint, trexp, trjacl, trjacr, trlog, tw2screw
-from .core.rotations import default_atol, skewa, vexa
+from .core.rotations import skewa, vexa
 from .se3 import SE3
 
 __all__ = ["Twist3"]
@@ -54,23 +55,6 @@ def _joined(v: FloatArray, w: FloatArray, names: tuple[str, str]) -> FloatArray:
     out[..., :3] = v
     out[..., 3:] = w
     return out
-
-
-def _check_se3(X: FloatArray) -> None:
-    """Raise ``ValueError`` unless every X is ``[[skew(ω), v], [0, 0]]``."""
-    bottom = np.abs(X[..., 3, :]).max(axis=-1)
-    last = " (a rigid transform: Twist3(SE3(T)) takes its logarithm)"
-    raise_where(
-        bottom > 0.0,
-        "S: expected an se(3) matrix with bottom row (0, 0, 0, 0)"
-        + (last if np.any(X[..., 3, 3] == 1.0) else ""),
-    )
-    W = X[..., :3, :3]
-    tol = default_atol(X, None) * np.maximum(1.0, np.abs(W).max(axis=(-2, -1)))
-    raise_where(
-        np.abs(W + np.swapaxes(W, -1, -2)).max(axis=(-2, -1)) > tol,
-        "S: expected an se(3) matrix whose upper-left 3x3 block is skew-symmetric",
-    )
 
 
 def _foreign_twists(x: Any, xp: Any) -> Any:
@@ -114,7 +98,7 @@ def _twist_data(x: object) -> FloatArray:
     if a.ndim >= 1 and a.shape[-1] == 6:
         return owned_copy(a, x)
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
-        _check_se3(a)
+        check_se3(a)
         return vexa(a)
     raise ValueError(
         "S: expected shape (..., 6) (twists) or (..., 4, 4) (se(3) matrices), got shape "

@@ -13,7 +13,8 @@ CORE = Path(__file__).resolve().parents[2] / "src" / "posekit" / "core"
 
 #: module -> the formula functions in it
 FORMULAS = {
-    "rotations.py": ("_rx", "_ry", "_rz", "hom_entries", "skew_entries", "_gram_det"),
+    "rotations.py": ("_rx", "_ry", "_rz", "hom_entries", "skew_entries"),
+    "../_checks/poses.py": ("gram_det",),
     "angvec.py": ("rodrigues",),
     "quaternions.py": (
         "r_entries",

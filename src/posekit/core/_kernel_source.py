@@ -58,7 +58,8 @@ def _cache_dir() -> Any:
 
 def _formulas() -> list[Any]:
     """The formula functions the loops call (their dependencies follow them in)."""
-    from . import euler, quaternions, rotations, transforms
+    from .._checks import poses
+    from . import euler, quaternions, transforms
 
     return [
         transforms._inverse_entries,
@@ -67,7 +68,7 @@ def _formulas() -> list[Any]:
         quaternions.shepperd_select,
         quaternions._hamilton,
         quaternions._rotate,
-        rotations.single_rotation_ok,
+        poses.single_rotation_ok,
         euler._zyz_entries,
         euler._zyz_angles,
         euler.zyz_flip,

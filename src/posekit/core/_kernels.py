@@ -91,7 +91,7 @@ def r2q(R: object, check: object, atol: object) -> Any:
         a = _flat(R, (4, 4))
     if a is None or type(check) is not bool:
         return None
-    from .rotations import default_atol
+    from .._checks.poses import default_atol
 
     try:
         tol = default_atol(a, atol)
@@ -197,8 +197,8 @@ def euler_angles(
     if a is None or a.dtype != DTYPES[0] or type(check) is not bool or type(flip) is not bool:
         return None
     from .._checks import unit_factor
+    from .._checks.poses import default_atol
     from .euler import lock_tol
-    from .rotations import default_atol
 
     try:
         tol, g = default_atol(a, atol), 1.0 / unit_factor(unit)

@@ -30,6 +30,7 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
+from .._checks.poses import check_poses, check_rotations
 from ._ops import LAZY, ArrayOps, Ops, ScalarOps, generic_in, lazy, other
 from .angvec import tr2angvec
 from .quaternions import (
@@ -41,7 +42,7 @@ from .quaternions import (
     r_entries,
     x_quat,
 )
-from .rotations import check_poses, check_rotations, generic_rotation_in, hom_entries
+from .rotations import generic_rotation_in, hom_entries
 
 if TYPE_CHECKING:
     from ._generic import GenericOps

@@ -37,10 +37,12 @@ from .._checks import (
     as_real,
     as_rotation_part,
     boolean,
+    check_seq,
     choice,
     three,
     unit_factor,
 )
+from .._checks.poses import ATOL64, check_entries, default_atol, single_rotation_ok
 from . import _kernels
 from ._ops import (
     F64,
@@ -56,14 +58,7 @@ from ._ops import (
     single_entries,
     stack_last,
 )
-from .rotations import (
-    ATOL64,
-    check_entries,
-    default_atol,
-    generic_rotation_in,
-    hom_entries,
-    single_rotation_ok,
-)
+from .rotations import generic_rotation_in, hom_entries
 
 if TYPE_CHECKING:
     from ._generic import GenericOps
@@ -168,7 +163,7 @@ class _Plan:
 def plan(seq: str) -> tuple[_Plan, bool]:
     """The plan of a sequence string and whether its angle order is reversed (extrinsic).
 
-    ``seq`` is a string (:func:`checked_plan` says so for anything else).
+    ``seq`` is a string (:func:`~posekit._checks.check_seq` says so for anything else).
     """
     ok = (
         len(seq) == 3
@@ -185,13 +180,6 @@ def plan(seq: str) -> tuple[_Plan, bool]:
     if seq.isupper():
         return _Plan(seq), False
     return _Plan(seq[::-1].upper()), True
-
-
-def checked_plan(seq: object) -> tuple[_Plan, bool]:
-    """:func:`plan` with a clear error for a non-string ``seq``."""
-    if not isinstance(seq, str):
-        raise ValueError(f"seq: expected a string such as 'ZYX' or 'xyz', got {seq!r}")
-    return plan(seq)
 
 
 ZYZ = plan("ZYZ")[0]
@@ -272,7 +260,7 @@ def rotation_in(
     """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype.
 
     With ``check`` (validated as a bool) the entries must be those of rotations to within
-    ``atol`` (:func:`~posekit.core.rotations.check_entries`, computed from the entries
+    ``atol`` (:func:`~posekit._checks.poses.check_entries`, computed from the entries
     read here, so on a blocked batch inside the same block); a ``ValueError`` names
     ``name`` and the batch index otherwise.
     """
@@ -530,7 +518,7 @@ def zyz_flip(r: Any, abc: tuple[Any, Any, Any], tol: float, xp: Ops) -> tuple[An
 
 
 def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     k = None if hom else _kernels.euler_matrix(p, args, unit, (2, 1, 0) if reverse else (0, 1, 2))
     if k is not None:
         return k
@@ -541,7 +529,7 @@ def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArr
 
 
 def _x_euler2r(xp: Any, seq: str, *angles: object, unit: str = "rad", hom: bool = False) -> Any:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     a, b, c, ops = x_angles_in(xp, angles, unit, ("a", "b", "c"))
     if reverse:
         a, c = c, a
@@ -607,7 +595,7 @@ def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
 def _x_tr2euler(
     xp: Any, R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: object = None
 ) -> Any:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     unit_factor(unit)
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
     a, b, c = p.extract(r, reverse, x_lock_tol(ops), ops)
@@ -660,7 +648,7 @@ def tr2euler(
     >>> pk.tr2euler(pk.euler2r("zxy", 0.1, 0.2, 0.3), "zxy")
     array([0.1, 0.2, 0.3])
     """
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     order = (2, 1, 0) if reverse else (0, 1, 2)
     k = _kernels.euler_angles(p, R, reverse, order, unit, (check, atol))
     if k is not None:

@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, broadcast_shapes, fast_float, raise_where
+from .._checks.poses import check_poses, single_pose_ok
 from ._ops import (
     F64,
     LAZY,
@@ -48,14 +49,7 @@ from .quaternions import (
     unit_quaternion,
     x_quat,
 )
-from .rotations import (
-    check_poses,
-    generic_rotation_in,
-    generic_tol,
-    hom_entries,
-    single_pose_ok,
-    tol_text,
-)
+from .rotations import generic_rotation_in, generic_tol, hom_entries, tol_text
 
 if TYPE_CHECKING:
     from ._generic import GenericOps

@@ -42,6 +42,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
+from .._checks.poses import (
+    check_skew,
+    fast_check_bottom_rows,
+)
 from ._ops import (
     LAZY,
     ArrayOps,
@@ -63,9 +67,6 @@ from .angvec import rodrigues
 from .euler import matrix_out
 from .quaternions import generic_shepperd, shepperd
 from .rotations import (
-    ATOL64,
-    check_bottom_rows,
-    default_atol,
     generic_rotation_in,
     generic_tol,
     hom_entries,
@@ -223,11 +224,11 @@ def _tangent(x: object) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
             return e, None, np.float64, ScalarOps
     a = as_real(x, "x")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
-        _check_skew(a, "x")
+        check_skew(a, "x")
         c = [a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]]
         return c, a.shape[:-2], a.dtype, ArrayOps
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
-        _check_skew(a[..., :3, :3], "x")
+        check_skew(a[..., :3, :3], "x")
         raise_where(
             np.abs(a[..., 3, :]).max(axis=-1) > 0.0,
             "x: expected an se(3) matrix with bottom row (0, 0, 0, 0)",
@@ -238,16 +239,6 @@ def _tangent(x: object) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
         return [a[..., k] for k in range(a.shape[-1])], a.shape[:-1], a.dtype, ArrayOps
     raise ValueError(
         f"x: expected shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4), got shape {a.shape}"
-    )
-
-
-def _check_skew(S: FloatArray, name: str) -> None:
-    tol = 1e-5 if S.dtype == np.float32 else 1e-10
-    asym = np.abs(S + np.swapaxes(S, -1, -2)).max(axis=(-2, -1))
-    raise_where(
-        asym > tol * np.maximum(1.0, np.abs(S).max(axis=(-2, -1))),
-        f"{name}: expected skew-symmetric matrices (S = -Sᵀ); for a batch of three "
-        "rotation vectors pass shape (3, 1, 3) or use a (..., 3) array that is not 3x3",
     )
 
 
@@ -345,16 +336,6 @@ def trexp(x: object) -> FloatArray:
     return assemble(hom_entries(r, t), batch, 4, dtype)
 
 
-def _check_bottom_row(a: FloatArray, batch: tuple[int, ...] | None, atol: object) -> None:
-    """:func:`check_bottom_rows`, on Python floats for a single float64 transform."""
-    if batch is None and (atol is None or type(atol) is float):
-        tol = ATOL64 if atol is None else atol
-        b = a[3].tolist()
-        if max(abs(b[0]), abs(b[1]), abs(b[2]), abs(b[3] - 1.0)) <= tol:
-            return
-    check_bottom_rows(a, default_atol(a, atol), "T")
-
-
 def _so3_log(q: Any, xp: Ops) -> tuple[Any, Any]:
     """Rotation vector of a unit quaternion with ``s >= 0``, and its angle."""
     w, x, y, z = q
@@ -445,7 +426,7 @@ def trlog(
     a: Any = T if batch is None else as_real(T, "T")  # validated by shepperd
     if a.shape[-1] == 4:
         if check:  # a bool: shepperd has validated it
-            _check_bottom_row(a, batch, atol)
+            fast_check_bottom_rows(a, batch, atol)
         t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
         v = _vmul(w, t, -0.5, _d(theta, xp))
         xi = stack_last((*v, *w), batch, dtype)

@@ -25,6 +25,14 @@ from .._checks import (
     as_shaped,
     unit_factor,
 )
+from .._checks.poses import (
+    ATOL64,
+    atol_value,
+    default_atol,
+    gram_det,
+    rotations_ok,
+    single_rotation_ok,
+)
 from ._ops import (
     LAZY,
     assemble,
@@ -332,161 +340,6 @@ def vexa(X: object) -> FloatArray:
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
 
-#: The float64 validity tolerance. Rounding a rotation's entries to six decimals
-#: (``np.round(R, 6)``, ``%.5e``, KITTI-style files) moves each by at most 5e-7 and so each
-#: entry of ``RᵀR`` by at most ``2 * sqrt(3) * 5e-7 + 3 * (5e-7)² < 1.74e-6`` (a quarter of
-#: random rotations reach 1e-6): 2e-6 accepts every such printout, and still refuses a
-#: matrix whose ``|RᵀR - I|`` is 1e-5.
-ATOL64 = 2e-6
-#: Validity tolerances (``|RᵀR - I|`` elementwise, unit norms, bottom rows) by dtype.
-_VALID_ATOL = {np.dtype(np.float64): ATOL64, np.dtype(np.float32): 1e-4}
-#: Comparison tolerances (``isclose``) by dtype.
-_CLOSE_ATOL = {np.dtype(np.float64): 1e-10, np.dtype(np.float32): 1e-5}
-
-
-def atol_value(atol: object) -> float | None:
-    """Validate the option ``atol``: None, or a finite non-negative real number, as a float.
-
-    Raises
-    ------
-    TypeError
-        For anything but a real number (a string, an array, a bool).
-    ValueError
-        For a negative, NaN, infinite or out-of-float-range number.
-    """
-    if atol is None:
-        return None
-    if isinstance(atol, bool) or not isinstance(atol, (int, float, np.integer, np.floating)):
-        raise TypeError(f"atol: expected a non-negative number or None, got {atol!r}")
-    try:
-        v = float(atol)
-    except OverflowError:
-        v = math.inf
-    if not 0.0 <= v < math.inf:
-        what = "an integer too large for a float" if isinstance(atol, int) else repr(atol)
-        raise ValueError(f"atol: expected a non-negative number (finite), got {what}")
-    return v
-
-
-def default_atol(a: FloatArray, atol: object) -> float:
-    """The validity tolerance: ``atol``, else 2e-6 (float64, :data:`ATOL64`) or 1e-4
-    (float32).
-
-    Used by every validity test (classes, readers, predicates); see :func:`close_atol` for
-    comparisons.
-    """
-    v = atol_value(atol)
-    return _VALID_ATOL.get(a.dtype, ATOL64) if v is None else v
-
-
-def close_atol(a: FloatArray, atol: object) -> float:
-    """The comparison tolerance (``isclose``): ``atol``, else 1e-10 (float64) or 1e-5 (float32)."""
-    v = atol_value(atol)
-    return _CLOSE_ATOL.get(a.dtype, 1e-10) if v is None else v
-
-
-def _gram_det(r: Any, xp_max: Any, xp_abs: Any) -> tuple[Any, Any]:
-    """``max |RᵀR - I|`` and ``det R`` from the nine entries of R, in closed form."""
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
-    g = (
-        r11 * r11 + r21 * r21 + r31 * r31 - 1.0,
-        r12 * r12 + r22 * r22 + r32 * r32 - 1.0,
-        r13 * r13 + r23 * r23 + r33 * r33 - 1.0,
-        r11 * r12 + r21 * r22 + r31 * r32,
-        r11 * r13 + r21 * r23 + r31 * r33,
-        r12 * r13 + r22 * r23 + r32 * r33,
-    )
-    if xp_max is max:
-        err = max(map(abs, g))
-    else:
-        err = xp_abs(g[0])
-        for x in g[1:]:
-            err = xp_max(err, xp_abs(x))
-    det = (
-        r11 * (r22 * r33 - r23 * r32)
-        - r12 * (r21 * r33 - r23 * r31)
-        + r13 * (r21 * r32 - r22 * r31)
-    )
-    return err, det
-
-
-def rotation_error(R: object, name: str = "R") -> tuple[Any, Any]:
-    """``(max |RᵀR - I|, det R)`` of each matrix, shapes ``(...)`` (floats for one matrix).
-
-    NaN where a matrix has NaN entries; no finiteness check.
-    """
-    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
-        r = R.ravel().tolist()
-        if math.isfinite(sum(r)):
-            return _gram_det(r, max, abs)
-    a = as_shaped(R, name, (3, 3), finite=False)
-    with np.errstate(invalid="ignore", over="ignore"):
-        return _gram_det(entries(a), np.maximum, np.abs)
-
-
-def single_rotation_ok(r: list[float], tol: float) -> bool:
-    """Whether the nine entries of one matrix make a rotation: a handful of float operations
-    that short-circuit at the first failed test (the fast paths' check)."""
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
-    return (
-        abs(r11 * r11 + r21 * r21 + r31 * r31 - 1.0) <= tol
-        and abs(r12 * r12 + r22 * r22 + r32 * r32 - 1.0) <= tol
-        and abs(r13 * r13 + r23 * r23 + r33 * r33 - 1.0) <= tol
-        and abs(r11 * r12 + r21 * r22 + r31 * r32) <= tol
-        and abs(r11 * r13 + r21 * r23 + r31 * r33) <= tol
-        and abs(r12 * r13 + r22 * r23 + r32 * r33) <= tol
-        and r11 * (r22 * r33 - r23 * r32)
-        - r12 * (r21 * r33 - r23 * r31)
-        + r13 * (r21 * r32 - r22 * r31)
-        > 0.0
-    )
-
-
-def _first_index(bad: Any) -> tuple[int, ...]:
-    b = np.asarray(bad)
-    return () if b.ndim == 0 else tuple(int(i) for i in np.argwhere(b)[0])
-
-
-def raise_not_rotations(
-    err: Any, det: Any, tol: float, name: str, what: str = "a rotation matrix"
-) -> None:
-    """Raise ``ValueError`` unless every ``err <= tol`` and ``det > 0``, saying by how much.
-
-    ``err`` and ``det`` are :func:`rotation_error`'s, floats or arrays of the batch shape;
-    the message names ``name``, the tolerance, the first failing matrix's ``max |RᵀR - I|``
-    and ``det R``, and its batch index.
-    """
-    with np.errstate(invalid="ignore"):
-        bad = ~((err <= tol) & (det > 0.0))
-    if not np.any(bad):
-        return
-    i = _first_index(bad)
-    e, d = float(np.asarray(err)[i]), float(np.asarray(det)[i])
-    kind = " (a reflection, not a rotation)" if d < 0.0 and e <= tol else ""
-    where = f" (at batch index {i})" if i else ""
-    raise ValueError(
-        f"{name}: expected {what} (|RᵀR - I| <= {tol:g} elementwise, det R > 0), "
-        f"got max |RᵀR - I| = {e:.3g} and det R = {d:.6g}{kind}{where}"
-    )
-
-
-def check_rotations(
-    R: FloatArray, name: str, atol: object = None, what: str = "a rotation matrix"
-) -> None:
-    """Raise ``ValueError``, saying by how much, unless every R ``(..., 3, 3)`` is a rotation.
-
-    The one validator of posekit: the classes call it, and the readers (:func:`r2q`,
-    :func:`tr2eul`, ...) run :func:`raise_not_rotations` on the same closed form
-    (:func:`rotation_error`) from the entries they read.
-    """
-    tol = default_atol(R, atol)
-    if R.ndim == 2:
-        e1, d1 = rotation_error(R)
-        if e1 <= tol and d1 > 0.0:
-            return
-    raise_not_rotations(*rotation_error(R, name), tol, name, what)
-
-
 def generic_tol(ops: GenericOps, atol: object) -> float:
     """:func:`default_atol` for the dtype of ``ops``."""
     v = atol_value(atol)
@@ -523,7 +376,7 @@ def generic_rotation_in(
     tol = generic_tol(ops, atol)
     e = [a[..., i, j] for i in range(3) for j in range(3)]
     if checked:
-        err, det = _gram_det(e, ops.maximum, ops.abs)
+        err, det = gram_det(e, ops.maximum, ops.abs)
         bad = ~((err <= tol) & (det > 0.0))
         if shape[-1] == 3 and not (ops.traced or tracing(bad)) and bool(xp.any(bad)):
             ops.refuse_nonfinite(a, 2, name)
@@ -535,85 +388,13 @@ def generic_rotation_in(
     return e, ops, a
 
 
-def rotations_ok(r: Any, tol: float) -> Any:
-    """Whether each matrix is a rotation, from its nine entries (arrays of the batch shape):
-    the test of :func:`single_rotation_ok` in the same arithmetic (so exactly
-    ``max |RᵀR - I| <= tol`` and ``det R > 0`` of :func:`rotation_error`), without
-    forming the maximum."""
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
-    abs_ = np.abs
-    with np.errstate(invalid="ignore", over="ignore"):
-        ok = abs_(r11 * r11 + r21 * r21 + r31 * r31 - 1.0) <= tol
-        ok &= abs_(r12 * r12 + r22 * r22 + r32 * r32 - 1.0) <= tol
-        ok &= abs_(r13 * r13 + r23 * r23 + r33 * r33 - 1.0) <= tol
-        ok &= abs_(r11 * r12 + r21 * r22 + r31 * r32) <= tol
-        ok &= abs_(r11 * r13 + r21 * r23 + r31 * r33) <= tol
-        ok &= abs_(r12 * r13 + r22 * r23 + r32 * r33) <= tol
-        det = (
-            r11 * (r22 * r33 - r23 * r32)
-            - r12 * (r21 * r33 - r23 * r31)
-            + r13 * (r21 * r32 - r22 * r31)
-        )
-        ok &= det > 0.0
-    return ok
-
-
-def check_entries(r: Any, tol: float, name: str, what: str = "a rotation matrix") -> None:
-    """:func:`raise_not_rotations` for the nine entries ``r`` (arrays of the batch shape)
-    of a stack of matrices, as the readers hold them: :func:`rotations_ok` on them, and
-    the sizes of the violation only when there is one."""
-    if np.all(rotations_ok(r, tol)):
-        return
-    with np.errstate(invalid="ignore", over="ignore"):
-        err, det = _gram_det(r, np.maximum, np.abs)
-    raise_not_rotations(err, det, tol, name, what)
-
-
-def check_bottom_rows(T: FloatArray, tol: float, name: str) -> None:
-    """Raise ``ValueError`` unless each bottom row of ``T`` ``(..., 4, 4)`` is
-    ``(0, 0, 0, 1)`` to within ``tol`` (as :func:`~posekit.ishom` requires)."""
-    row = T[..., 3, :]
-    dev = np.abs(row - np.array((0.0, 0.0, 0.0, 1.0), dtype=T.dtype)).max(axis=-1)
-    bad = ~(dev <= tol)
-    if np.any(bad):
-        i = _first_index(bad)
-        where = f" (at batch index {i})" if i else ""
-        got = ", ".join(f"{v:.6g}" for v in row[i].tolist())
-        raise ValueError(
-            f"{name}: expected a rigid transform with bottom row (0, 0, 0, 1) (to within "
-            f"{tol:g}), got ({got}){where}"
-        )
-
-
-def check_poses(a: FloatArray, name: str, atol: object = None) -> None:
-    """:func:`check_rotations` for rotations ``(..., 3, 3)``; for transforms ``(..., 4, 4)``
-    the rotation parts and the bottom rows (:func:`check_bottom_rows`), as
-    :func:`~posekit.ishom`."""
-    tol = default_atol(a, atol)
-    if a.shape[-1] == 4:
-        check_rotations(a[..., :3, :3], name, tol, "a rigid transform with a rotation part")
-        check_bottom_rows(a, tol, name)
-    else:
-        check_rotations(a, name, tol)
-
-
-def single_pose_ok(e: list[float]) -> bool:
-    """Whether the 9 (3x3) or 16 (4x4) entries of one matrix are a rotation or a rigid
-    transform to the default float64 tolerance (the fast paths' :func:`check_poses`)."""
-    if len(e) == 9:
-        return single_rotation_ok(e, ATOL64)
-    r = [e[0], e[1], e[2], e[4], e[5], e[6], e[8], e[9], e[10]]
-    bottom = max(abs(e[12]), abs(e[13]), abs(e[14]), abs(e[15] - 1.0))
-    return bottom <= ATOL64 and single_rotation_ok(r, ATOL64)
-
-
 def _x_isrot(xp: Any, R: object, atol: float | None = None) -> Any:
     shape = tuple(R.shape)  # type: ignore[attr-defined]
     if len(shape) < 2 or shape[-2:] != (3, 3):
         return xp.zeros(shape[:-2] if len(shape) >= 2 else (), dtype=xp.bool)
     a, ops = generic_in(R, xp, "R", (3, 3), finite=False)
     tol = generic_tol(ops, atol)
-    err, det = _gram_det([a[..., i, j] for i in range(3) for j in range(3)], ops.maximum, ops.abs)
+    err, det = gram_det([a[..., i, j] for i in range(3) for j in range(3)], ops.maximum, ops.abs)
     return (err <= tol) & (det > 0.0)
 
 

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
+from .._checks.poses import atol_value, default_atol
 from . import _kernels
 from ._ops import (
     LAZY,
@@ -33,7 +34,7 @@ from ._ops import (
     other,
     single_vector,
 )
-from .rotations import atol_value, default_atol, elementary, generic_tol, hom_entries, isrot
+from .rotations import elementary, generic_tol, hom_entries, isrot
 
 __all__ = [
     "homtrans",

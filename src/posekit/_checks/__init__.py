@@ -7,8 +7,8 @@ style of message: the argument's name, what was expected and what was given.
 Floating inputs keep their precision (float32 stays float32); integers become float64.
 
 Other array libraries (torch, JAX, CuPy, any array-API array) are validated in two tiers
-by the generic path (:func:`posekit.core._ops.generic_in` and
-:meth:`posekit.core._ops.GenericOps.refuse`):
+by the generic path (:func:`posekit.core._generic.generic_in` and
+:meth:`posekit.core._generic.GenericOps.refuse`):
 
 - *Static* checks, always and everywhere, traced or not: the dtype (real floating;
   integers become float64; booleans and complex numbers are a ``TypeError``), the
@@ -335,3 +335,32 @@ def fast_floats(values: Any) -> list[float] | None:
     except OverflowError:
         return None
     return out if len(out) == len(values) else None
+
+
+def check_flag(check: object) -> bool:
+    """The ``check=`` option of a constructor: a bool (:func:`boolean`)."""
+    if check is True or check is False:
+        return check
+    return boolean(check, "check")
+
+
+def check_fmt(fmt: object) -> str:
+    if not isinstance(fmt, str):
+        raise TypeError(f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r}")
+    try:
+        shows_value = fmt.format(1.0) != fmt.format(2.0)
+    except (ValueError, IndexError, KeyError, TypeError, AttributeError) as exc:
+        raise ValueError(
+            f"fmt: expected a format string such as '{{:.4g}}', got {fmt!r} ({exc})"
+        ) from None
+    if not shows_value:
+        raise ValueError(f"fmt: expected a format string that shows the number, got {fmt!r}")
+    return fmt
+
+
+def check_seq(seq: object) -> str:
+    """The ``seq`` option of the Euler functions, a string (parsed by
+    :func:`~posekit.core.euler.plan`)."""
+    if not isinstance(seq, str):
+        raise ValueError(f"seq: expected a string such as 'ZYX' or 'xyz', got {seq!r}")
+    return seq
