@@ -11,7 +11,9 @@ The layers, bottom up (:data:`LAYERS`), and what each may import at module level
 - ``formulas``: the core modules, one per representation; they may import ``checks``,
   ``ops`` and the formula modules before them;
 - ``printing``: the text forms; it may import everything below;
-- ``classes``: the shared base (``_pose``) and the pose classes; everything below;
+- ``classes``: the shared base of every class (``_pose``), the rotation mixin, the
+  quaternion classes, the base of SO3 and SE3 (``_pose.matrices``) and the matrix
+  classes; everything below;
 - ``front``: ``plot``, the command line and the package's public face.
 
 Within a layer a module may import the modules listed before it. Inside functions (lazy
@@ -56,7 +58,16 @@ LAYERS = {
         "core.average",
     ],
     "printing": ["printing"],
-    "classes": ["_pose", "_rotations", "_quaternion", "quaternion", "so3", "se3", "twist"],
+    "classes": [
+        "_pose",
+        "_rotations",
+        "_quaternion",
+        "quaternion",
+        "_pose.matrices",
+        "so3",
+        "se3",
+        "twist",
+    ],
     "front": ["plot", "_cli_report", "cli", "__main__", "__init__"],
 }
 ORDER = [m for modules in LAYERS.values() for m in modules]

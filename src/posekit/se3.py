@@ -17,8 +17,8 @@ layouts
     ``to_3x4()`` / ``from_3x4(M)``: the top three rows ``[R | t]``.
 Lie group
     ``SE3.Exp(ξ)``, ``T.log()``, ``T.interp(T2, s)``, ``T.mean()``, ``T.angle(T2)`` and
-    ``T.Ad()`` are shared with SO3 (:class:`~posekit.so3.MatrixPose`); twists ``ξ = (v, ω)``
-    are arrays here, and :class:`~posekit.Twist3` objects with ``Twist3(T)``.
+    ``T.Ad()`` are shared with SO3 (:class:`~posekit._pose.matrices.MatrixPose`); twists
+    ``ξ = (v, ω)`` are arrays here, and :class:`~posekit.Twist3` objects with ``Twist3(T)``.
 """
 
 from __future__ import annotations
@@ -30,12 +30,13 @@ import numpy as np
 from ._checks import FloatArray, as_shaped, check_flag, describe
 from ._checks.poses import check_rotations, check_transforms
 from ._pose import Batched, made_like, own, stacked
+from ._pose.matrices import MatrixPose, matrix_data
 from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
 from .core.transforms import r2t, rt2tr, t2r, transl, trinv
 from .quaternion import UnitQuaternion
-from .so3 import SO3, MatrixPose, matrix_data
+from .so3 import SO3
 
 __all__ = ["SE3"]
 

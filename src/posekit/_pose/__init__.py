@@ -39,11 +39,11 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, describe, finite_scalar, shape_str
-from ._checks.poses import close_atol
-from .core._ops import eager_foreign, eager_other, tracing
-from .core.random import batch_shape
-from .printing import SupportsWrite
+from .._checks import FloatArray, describe, finite_scalar, shape_str
+from .._checks.poses import close_atol
+from ..core._ops import eager_foreign, eager_other, tracing
+from ..core.random import batch_shape
+from ..printing import SupportsWrite
 
 _B = TypeVar("_B", bound="Batched")
 
