@@ -79,12 +79,7 @@ def _single(e0: list[float] | None, e1: list[float], n: int, t: float) -> FloatA
     rot = (0, 1, 2, 4, 5, 6, 8, 9, 10) if n == 4 else tuple(range(9))
     q0 = shepperd_single([e0[i] for i in rot]) if e0 is not None else [1.0, 0.0, 0.0, 0.0]
     q1 = shepperd_single([e1[i] for i in rot])
-    if sum(map(mul, q0, q1)) < 0.0:
-        q1 = [-x for x in q1]
-    d = math.sqrt(sum((x - y) ** 2 for x, y in zip(q0, q1, strict=True)))
-    omega = 2.0 * math.atan2(d, math.sqrt(sum((x + y) ** 2 for x, y in zip(q0, q1, strict=True))))
-    w0, w1 = _weights(omega, t, ScalarOps)
-    q = [w0 * x + w1 * y for x, y in zip(q0, q1, strict=True)]
+    q = slerp_components(q0, q1, t, ScalarOps, True)
     r = r_entries(q[0], q[1], q[2], q[3], 2.0 / sum(map(mul, q, q)))
     if n == 3:
         return assemble(r, None, 3, np.float64)
@@ -114,10 +109,10 @@ def _safe_norm(ops: GenericOps, n2: Any) -> Any:
     return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
 
 
-def slerp_components(
-    a: list[Any], b: list[Any], t: Any, ops: GenericOps, shortest: bool
-) -> list[Any]:
-    """:func:`qslerp` on quaternion components, the one formula of the generic path."""
+def slerp_components(a: list[Any], b: list[Any], t: Any, ops: Ops, shortest: bool) -> list[Any]:
+    """:func:`qslerp` on quaternion components, the one formula of the generic path and of
+    :func:`trinterp`'s single pose (on :class:`ScalarOps`; ``shortest=False`` needs the
+    ``refuse`` of :class:`GenericOps`)."""
     if shortest:
         sign = ops.where(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0, -1.0, 1.0)
         b = [sign * e for e in b]
