@@ -1,9 +1,26 @@
-"""The package's layers: imports point down, and `import posekit` stays light.
+"""The package's layers: imports point down, no private name crosses a module, and
+`import posekit` stays light.
 
-Layers, bottom up: ``_checks``; the core modules in their order; ``printing``; the classes;
-``plot``; the command line. A module may import its own layer's earlier modules and any
-lower layer at module level. Inside functions (lazy imports) a class may also reach
-``plot``, and anything may reach matplotlib or scipy.
+The layers, bottom up (:data:`LAYERS`), and what each may import at module level:
+
+- ``checks``: argument coercion and every validator (``_checks``; the validity of poses,
+  tolerances and the rotation test, in ``_checks.poses``), on NumPy alone;
+- ``ops``: the operations objects, assembly and input adapters, dispatch and blocking
+  (``core._ops``), the generic path (``core._generic``), the compiled kernels and Dask;
+  they may import ``checks``;
+- ``formulas``: the core modules, one per representation; they may import ``checks``,
+  ``ops`` and the formula modules before them;
+- ``printing``: the text forms; it may import everything below;
+- ``classes``: the shared base of every class (``_pose``), the rotation mixin, the
+  quaternion classes, the base of SO3 and SE3 (``_pose.matrices``) and the matrix
+  classes; everything below;
+- ``front``: ``plot``, the command line and the package's public face.
+
+Within a layer a module may import the modules listed before it. Inside functions (lazy
+imports) and under ``TYPE_CHECKING`` (never run) anything may be reached, save ``plot``,
+which only the classes (and the front) may reach; matplotlib and scipy are imported only
+there. Private names (a leading underscore) stay in their module: what another module
+needs is public in the package (its module's name keeps the underscore).
 """
 
 from __future__ import annotations
@@ -17,37 +34,43 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "posekit"
 
-CORE = [
-    "core._kernel_source",
-    "core._kernels",
-    "core._ops",
-    "core._dask",
-    "core.rotations",
-    "core.transforms",
-    "core.euler",
-    "core.rpy",
-    "core.quaternions",
-    "core.angvec",
-    "core.twovec",
-    "core.lie",
-    "core.interp",
-    "core.random",
-    "core.average",
-]
-ORDER = [
-    "_checks",
-    "core",
-    *CORE,
-    "printing",
-    "_pose",
-    "_rotations",
-    "_quaternion",
-    "quaternion",
-    "so3",
-    "se3",
-    "twist",
-]
-TOP = {"plot": 100, "_cli_report": 100.5, "cli": 101, "__main__": 102, "__init__": 103}
+LAYERS = {
+    "checks": ["_checks", "_checks.poses"],
+    "ops": [
+        "core",
+        "core._kernel_source",
+        "core._kernels",
+        "core._ops",
+        "core._generic",
+        "core._dask",
+    ],
+    "formulas": [
+        "core.rotations",
+        "core.transforms",
+        "core.euler",
+        "core.rpy",
+        "core.quaternions",
+        "core.angvec",
+        "core.twovec",
+        "core.lie",
+        "core.interp",
+        "core.random",
+        "core.average",
+    ],
+    "printing": ["printing"],
+    "classes": [
+        "_pose",
+        "_rotations",
+        "_quaternion",
+        "quaternion",
+        "_pose.matrices",
+        "so3",
+        "se3",
+        "twist",
+    ],
+    "front": ["plot", "_cli_report", "cli", "__main__", "__init__"],
+}
+ORDER = [m for modules in LAYERS.values() for m in modules]
 THIRD_PARTY_OK = {
     "numpy",
     "__future__",
@@ -62,8 +85,6 @@ THIRD_PARTY_OK = {
 
 
 def rank(module: str) -> int:
-    if module in TOP:
-        return TOP[module]
     if module in ORDER:
         return ORDER.index(module)
     raise AssertionError(f"module posekit.{module} is not placed in a layer in {__file__}")
@@ -106,6 +127,7 @@ def imports(path: Path) -> tuple[list[tuple[str, int]], list[tuple[str, int]]]:
         n.lineno
         for f in ast.walk(tree)
         if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef))
+        or (isinstance(f, ast.If) and ast.unparse(f.test) == "TYPE_CHECKING")
         for n in ast.walk(f)
         if isinstance(n, (ast.Import, ast.ImportFrom))
     }
@@ -145,9 +167,32 @@ def test_imports_point_down(path: Path) -> None:
     for name, line in lazy:
         target = name[len("posekit.") :] if name.startswith("posekit.") else ""
         if target == "plot":
-            assert module in ORDER[ORDER.index("printing") + 1 :], (
+            assert module in LAYERS["classes"] + LAYERS["front"], (
                 f"posekit.{module} line {line} reaches posekit.plot"
             )
+
+
+def private_imports(path: Path) -> list[str]:
+    """``from posekit... import _name`` in a file (module-level or not), for a name that is
+    not a module: ``name (line)``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level == 0 and not (node.module or "").startswith("posekit"):
+            continue
+        for alias, target in zip(node.names, resolve(path, node), strict=True):
+            private = alias.name.startswith("_") and not alias.name.startswith("__")
+            if private and not target.endswith("." + alias.name) and target != alias.name:
+                found.append(f"{alias.name} (line {node.lineno})")
+    return found
+
+
+@pytest.mark.parametrize("path", FILES, ids=[module_name(p) for p in FILES])
+def test_no_private_name_crosses_modules(path: Path) -> None:
+    found = private_imports(path)
+    assert not found, f"posekit.{module_name(path)} imports private names: {', '.join(found)}"
 
 
 def test_import_posekit_is_light() -> None:
@@ -158,3 +203,51 @@ def test_import_posekit_is_light() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+#: NumPy and float calls through every layer (functions, classes, printing, a refusal).
+NUMPY_CALLS = """
+import sys, numpy as np, posekit as pk
+R = pk.rpy2r(0.1, 0.2, 0.3)
+T = pk.trotx(0.4) @ pk.transl(1.0, 2.0, 3.0)
+Rs = pk.rand_r(np.random.default_rng(0), 5)
+q = pk.r2q(R); pk.q2r(q); pk.tr2eul(R); pk.tr2rpy(Rs); pk.r2q(Rs); pk.qmean(pk.r2q(Rs))
+pk.trlog(T); pk.trexp(pk.trlog(T)); pk.trinterp(T, T, 0.5); pk.tr2angvec(R.tolist())
+pk.angvec2r(0.3, [1, 0, 0]); pk.oa2r([0, 1, 0], [0, 0, 1]); pk.qqmul(q, q); pk.trnorm(R)
+a = pk.SE3(T) * pk.SE3.Rx(0.2); pk.SO3(Rs).inv(); pk.UnitQuaternion(q) * pk.UnitQuaternion(q)
+pk.Twist3(a).exp(0.5); str(a); pk.trprint(T)
+try:
+    pk.r2q(np.zeros((3, 3)))
+except ValueError:
+    pass
+print("posekit.core._generic" in sys.modules)
+"""
+
+
+def test_numpy_paths_never_import_the_generic_path() -> None:
+    """The generic path (:mod:`posekit.core._generic`) is imported only when an array of
+    another library arrives: NumPy arrays, lists and floats never load it."""
+    out = subprocess.run(
+        [sys.executable, "-c", NUMPY_CALLS], capture_output=True, text=True, check=True
+    )
+    assert out.stdout.split()[-1] == "False", out.stdout
+
+
+def validators(path: Path) -> list[str]:
+    """Module-level functions of a file named as validators (``check...``, ``_check...``,
+    ``raise_...``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return [
+        f"{n.name} (line {n.lineno})"
+        for n in tree.body
+        if isinstance(n, ast.FunctionDef) and n.name.lstrip("_").startswith(("check", "raise_"))
+    ]
+
+
+@pytest.mark.parametrize("path", FILES, ids=[module_name(p) for p in FILES])
+def test_validators_live_in_checks(path: Path) -> None:
+    """Every validator is in ``_checks`` (its room): other modules call them."""
+    if module_name(path).split(".")[0] == "_checks":
+        return
+    found = validators(path)
+    assert not found, f"posekit.{module_name(path)} defines validators: {', '.join(found)}"

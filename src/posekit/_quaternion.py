@@ -21,21 +21,13 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, as_real, as_shaped, describe
-from ._pose import (
-    Batched,
-    check_flag,
-    first_bad,
-    is_scipy_rotation,
-    own,
-    owned_copy,
-    real_scalar,
-    stacked,
-)
+from ._checks import FloatArray, as_real, as_shaped, check_flag, describe, shape_str
+from ._checks.poses import check_unit
+from ._pose import Batched, is_scipy_rotation, own, owned_copy, real_scalar, stacked
 from ._rotations import NUMBERS, POINTS, Rotations
-from .core._ops import GenericOps, eager_foreign, eager_other, generic_in, tracing
+from .core._ops import eager_foreign, eager_other, generic_in, tracing
 from .core.quaternions import q2r, q2xyzw, qconj, qinv, qnorm, qqmul, qunit, r2q, xyzw2q
-from .core.rotations import default_atol, generic_tol
+from .core.rotations import generic_tol
 
 __all__ = ["Quaternion"]
 
@@ -59,8 +51,8 @@ def _foreign_joined(xp: Any, s: object, v: object, check: bool) -> Any:
             np.broadcast_shapes(tuple(a.shape), tuple(b.shape[:-1]))
         except ValueError:
             raise ValueError(
-                f"s and v: batch shapes {_shape_str(tuple(a.shape))} and "
-                f"{_shape_str(tuple(b.shape[:-1]))} do not broadcast"
+                f"s and v: batch shapes {shape_str(tuple(a.shape))} and "
+                f"{shape_str(tuple(b.shape[:-1]))} do not broadcast"
             ) from None
     return ops.out(ops.stack([a, b[..., 0], b[..., 1], b[..., 2]]), 1)
 
@@ -74,7 +66,7 @@ def foreign_quaternions(x: Any, xp: Any, check: bool, atol: float | None) -> tup
     if not shape or shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(shape)}"
+            f"got shape {shape_str(shape)}"
         )
     a, ops = generic_in(x, xp, "q", (4,), finite=check)
     return own(ops.out(a, 1)), False
@@ -84,6 +76,8 @@ def foreign_unit(q: Any, atol: float | None, name: str = "q") -> Any:
     """:func:`check_unit` for an array of another library: refuses (eager) or makes NaN
     (traced) the quaternions whose norm is off 1 by more than the tolerance."""
     from array_api_compat import device
+
+    from .core._generic import GenericOps
 
     ops = GenericOps(eager_foreign((q,)), q.dtype, device(q), tracing(q))
     tol = generic_tol(ops, atol)
@@ -108,7 +102,7 @@ def _joined(s: object, v: object, check: bool) -> FloatArray:
         batch = np.broadcast_shapes(a.shape, b.shape[:-1])
     except ValueError:
         raise ValueError(
-            f"s and v: batch shapes {_shape_str(a.shape)} and {_shape_str(b.shape[:-1])} "
+            f"s and v: batch shapes {shape_str(a.shape)} and {shape_str(b.shape[:-1])} "
             "do not broadcast"
         ) from None
     out = np.empty((*batch, 4), dtype=np.result_type(a, b))
@@ -150,7 +144,7 @@ def quaternion_data(
     if a.ndim < 1 or a.shape[-1] != 4:
         raise ValueError(
             "q: expected shape (..., 4) (quaternions) or (..., 3, 3) (rotation matrices), "
-            f"got shape {_shape_str(a.shape)}"
+            f"got shape {shape_str(a.shape)}"
         )
     return owned_copy(a, x), False
 
@@ -256,7 +250,7 @@ class Quaternion(Batched):
         except (ValueError, RuntimeError):  # RuntimeError: torch's broadcasting error
             raise ValueError(
                 f"{describe(self)} {op} {describe(other)}: batch shapes "
-                f"{_shape_str(self.shape)} and {_shape_str(other.shape)} do not broadcast"
+                f"{shape_str(self.shape)} and {shape_str(other.shape)} do not broadcast"
             ) from None
         return out
 
@@ -447,7 +441,7 @@ class Quaternion(Batched):
     def R(self) -> FloatArray:
         """The rotation matrices :func:`~posekit.q2r`, shape ``(..., 3, 3)``, of quaternions of
         unit norm (to within the default tolerance; else a ``ValueError``: use ``q.unit().R``)."""
-        check_unit(self._data, None, "q.R")
+        check_unit(self._data, qnorm(self._data), None, "q.R")
         return q2r(self._data)
 
     def plot(self, **kwargs: Any) -> Any:
@@ -475,20 +469,3 @@ class Quaternion(Batched):
         from .plot import trplot
 
         return trplot(self.R, **kwargs)
-
-
-def check_unit(q: FloatArray, atol: float | None, name: str = "q") -> None:
-    """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``."""
-    tol = default_atol(q, atol)
-    n = np.asarray(qnorm(q))
-    if np.any(n == 0.0):
-        raise ValueError(
-            f"{name}: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}"
-        )
-    bad = np.abs(n - 1.0) > tol
-    if np.any(bad):
-        i, where = first_bad(bad)
-        raise ValueError(
-            f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
-            f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
-        )

@@ -17,8 +17,8 @@ layouts
     ``to_3x4()`` / ``from_3x4(M)``: the top three rows ``[R | t]``.
 Lie group
     ``SE3.Exp(ξ)``, ``T.log()``, ``T.interp(T2, s)``, ``T.mean()``, ``T.angle(T2)`` and
-    ``T.Ad()`` are shared with SO3 (:class:`~posekit.so3.MatrixPose`); twists ``ξ = (v, ω)``
-    are arrays here, and :class:`~posekit.Twist3` objects with ``Twist3(T)``.
+    ``T.Ad()`` are shared with SO3 (:class:`~posekit._pose.matrices.MatrixPose`); twists
+    ``ξ = (v, ω)`` are arrays here, and :class:`~posekit.Twist3` objects with ``Twist3(T)``.
 """
 
 from __future__ import annotations
@@ -27,15 +27,16 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import FloatArray, as_shaped, describe
-from ._pose import Batched, check_flag, check_rotations, first_bad, made_like, own, stacked
+from ._checks import FloatArray, as_shaped, check_flag, describe
+from ._checks.poses import check_rotations, check_transforms
+from ._pose import Batched, made_like, own, stacked
+from ._pose.matrices import MatrixPose, matrix_data
 from .core._ops import eager_other, generic_in
 from .core.quaternions import q2r, r2q
 from .core.random import rand_tr
-from .core.rotations import default_atol
 from .core.transforms import r2t, rt2tr, t2r, transl, trinv
 from .quaternion import UnitQuaternion
-from .so3 import SO3, MatrixPose, matrix_data
+from .so3 import SO3
 
 __all__ = ["SE3"]
 
@@ -43,24 +44,6 @@ __all__ = ["SE3"]
 def _item(a: Any) -> Any:
     """``a[()]`` (a NumPy scalar for one pose); other libraries' arrays as they are."""
     return a[()] if type(a) is np.ndarray else a
-
-
-def check_transforms(T: FloatArray, name: str, atol: float | None) -> None:
-    """Raise ``ValueError``, saying by how much, unless every T is a rigid transform."""
-    tol = default_atol(T, atol)
-    if T.ndim == 2:
-        b0, b1, b2, b3 = T[3].tolist()
-        if max(abs(b0), abs(b1), abs(b2), abs(b3 - 1.0)) <= tol:
-            check_rotations(T[:3, :3], name, atol, "a rigid transform with a rotation part")
-            return
-    last = np.abs(T[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0], dtype=T.dtype)).max(axis=-1)
-    if np.any(last > tol):
-        i, where = first_bad(last > tol)
-        raise ValueError(
-            f"{name}: expected a rigid transform with bottom row (0, 0, 0, 1), got bottom row "
-            f"{T[i][3].tolist()} (max error {float(last[i]):.3g} > {tol:g}){where}"
-        )
-    check_rotations(T[..., :3, :3], name, atol, "a rigid transform with a rotation part")
 
 
 def _rotation_in(R: object, check: bool, atol: float | None) -> FloatArray:

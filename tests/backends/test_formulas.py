@@ -13,10 +13,11 @@ CORE = Path(__file__).resolve().parents[2] / "src" / "posekit" / "core"
 
 #: module -> the formula functions in it
 FORMULAS = {
-    "rotations.py": ("_rx", "_ry", "_rz", "hom_entries", "skew_entries", "_gram_det"),
+    "rotations.py": ("_rx", "_ry", "_rz", "hom_entries", "skew_entries"),
+    "../_checks/poses.py": ("gram_det",),
     "angvec.py": ("rodrigues",),
     "quaternions.py": (
-        "_r_entries",
+        "r_entries",
         "_k_diagonal",
         "_k_column",
         "shepperd_select",

@@ -91,7 +91,7 @@ def r2q(R: object, check: object, atol: object) -> Any:
         a = _flat(R, (4, 4))
     if a is None or type(check) is not bool:
         return None
-    from .rotations import default_atol
+    from .._checks.poses import default_atol
 
     try:
         tol = default_atol(a, atol)
@@ -154,9 +154,9 @@ def _seq(p: Any) -> str:
     """The intrinsic sequence of the Euler plan ``p`` (an extrinsic one's is reversed)."""
     names = _STATE.get("plans")
     if names is None:
-        from ._kernel_source import _plans
+        from ._kernel_source import plans
 
-        names = _STATE["plans"] = {(v.read, v.third, v.proper): k for k, v in _plans().items()}
+        names = _STATE["plans"] = {(v.read, v.third, v.proper): k for k, v in plans().items()}
     return str(names[p.read, p.third, p.proper])
 
 
@@ -197,8 +197,8 @@ def euler_angles(
     if a is None or a.dtype != DTYPES[0] or type(check) is not bool or type(flip) is not bool:
         return None
     from .._checks import unit_factor
+    from .._checks.poses import default_atol
     from .euler import lock_tol
-    from .rotations import default_atol
 
     try:
         tol, g = default_atol(a, atol), 1.0 / unit_factor(unit)

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import Any, TypeGuard
+from typing import TYPE_CHECKING, Any, TypeGuard
 
 import numpy as np
 
@@ -37,16 +37,17 @@ from .._checks import (
     as_real,
     as_rotation_part,
     boolean,
+    check_seq,
     choice,
     three,
     unit_factor,
 )
+from .._checks.poses import ATOL64, check_entries, default_atol, single_rotation_ok
 from . import _kernels
 from ._ops import (
     F64,
     PI,
     ArrayOps,
-    GenericOps,
     Ops,
     ScalarOps,
     assemble,
@@ -57,14 +58,10 @@ from ._ops import (
     single_entries,
     stack_last,
 )
-from .rotations import (
-    ATOL64,
-    check_entries,
-    default_atol,
-    generic_rotation_in,
-    hom_entries,
-    single_rotation_ok,
-)
+from .rotations import generic_rotation_in, hom_entries
+
+if TYPE_CHECKING:
+    from ._generic import GenericOps
 
 __all__ = ["eul2r", "eul2tr", "euler2r", "euler2tr", "tr2eul", "tr2euler"]
 
@@ -86,7 +83,7 @@ def _zyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[
     )
 
 
-def _xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
+def xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[Any, ...]:
     """Entries of ``Rx(a) Ry(b) Rz(c)``."""
     cs = c1 * s2
     ss = s1 * s2
@@ -109,7 +106,7 @@ def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any,
     return a, xp.atan2(sb, r33), c
 
 
-def _xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+def xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
     """Angles of ``Rx(a) Ry(b) Rz(c)``, b in [-pi/2, pi/2]; at lock a = 0 (or c = 0)."""
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     if not zero_last:
@@ -142,8 +139,8 @@ class _Plan:
         for idx, (src, sign) in enumerate(self.read):
             write[src] = (idx, sign)
         self.write = tuple(write)
-        self.entries = _zyz_entries if self.proper else _xyz_entries
-        self.angles = _zyz_angles if self.proper else _xyz_angles
+        self.entries = _zyz_entries if self.proper else xyz_entries
+        self.angles = _zyz_angles if self.proper else xyz_angles
 
     def matrix(self, a: Any, b: Any, c: Any, xp: Ops) -> tuple[Any, ...]:
         if self.third < 0:
@@ -166,7 +163,7 @@ class _Plan:
 def plan(seq: str) -> tuple[_Plan, bool]:
     """The plan of a sequence string and whether its angle order is reversed (extrinsic).
 
-    ``seq`` is a string (:func:`checked_plan` says so for anything else).
+    ``seq`` is a string (:func:`~posekit._checks.check_seq` says so for anything else).
     """
     ok = (
         len(seq) == 3
@@ -183,13 +180,6 @@ def plan(seq: str) -> tuple[_Plan, bool]:
     if seq.isupper():
         return _Plan(seq), False
     return _Plan(seq[::-1].upper()), True
-
-
-def checked_plan(seq: object) -> tuple[_Plan, bool]:
-    """:func:`plan` with a clear error for a non-string ``seq``."""
-    if not isinstance(seq, str):
-        raise ValueError(f"seq: expected a string such as 'ZYX' or 'xyz', got {seq!r}")
-    return plan(seq)
 
 
 ZYZ = plan("ZYZ")[0]
@@ -270,7 +260,7 @@ def rotation_in(
     """The nine rotation entries of ``R`` (3x3 or 4x4, batched), with batch and dtype.
 
     With ``check`` (validated as a bool) the entries must be those of rotations to within
-    ``atol`` (:func:`~posekit.core.rotations.check_entries`, computed from the entries
+    ``atol`` (:func:`~posekit._checks.poses.check_entries`, computed from the entries
     read here, so on a blocked batch inside the same block); a ``ValueError`` names
     ``name`` and the batch index otherwise.
     """
@@ -292,7 +282,7 @@ for _t in (np.float32, np.float64):
     _LOCK_TOL[_t] = _LOCK_TOL[np.dtype(_t)] = 4.0 * float(np.finfo(_t).eps)
 
 
-_TOL64 = _LOCK_TOL[np.float64]
+TOL64 = _LOCK_TOL[np.float64]
 
 
 def x_angles_in(
@@ -364,7 +354,7 @@ def three_floats(args: tuple[object, ...]) -> bool:
         return False
 
 
-def _single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
+def single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
     """A canonical sequence's 3x3 matrix at three Python-float angles."""
     cos, sin = math.cos, math.sin
     e = entries_of(cos(a), sin(a), cos(b), sin(b), cos(c), sin(c))
@@ -409,7 +399,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     True
     """
     if type(unit) is str and unit == "rad" and three_floats(angles):
-        return _single_matrix(_zyz_entries, *angles)
+        return single_matrix(_zyz_entries, *angles)
     return _eul(angles, unit, False)
 
 
@@ -485,7 +475,7 @@ def tr2eul(
     """
     r = single_entries(R)
     if flip is False and type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
-        return np.array(_zyz_angles(r, False, _TOL64, ScalarOps))
+        return np.array(_zyz_angles(r, False, TOL64, ScalarOps))
     return _tr2eul(R, boolean(flip, "flip"), unit, check, atol)
 
 
@@ -528,7 +518,7 @@ def zyz_flip(r: Any, abc: tuple[Any, Any, Any], tol: float, xp: Ops) -> tuple[An
 
 
 def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     k = None if hom else _kernels.euler_matrix(p, args, unit, (2, 1, 0) if reverse else (0, 1, 2))
     if k is not None:
         return k
@@ -539,7 +529,7 @@ def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArr
 
 
 def _x_euler2r(xp: Any, seq: str, *angles: object, unit: str = "rad", hom: bool = False) -> Any:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     a, b, c, ops = x_angles_in(xp, angles, unit, ("a", "b", "c"))
     if reverse:
         a, c = c, a
@@ -605,7 +595,7 @@ def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
 def _x_tr2euler(
     xp: Any, R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: object = None
 ) -> Any:
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     unit_factor(unit)
     r, ops, _ = generic_rotation_in(xp, R, "R", check, atol)
     a, b, c = p.extract(r, reverse, x_lock_tol(ops), ops)
@@ -658,7 +648,7 @@ def tr2euler(
     >>> pk.tr2euler(pk.euler2r("zxy", 0.1, 0.2, 0.3), "zxy")
     array([0.1, 0.2, 0.3])
     """
-    p, reverse = checked_plan(seq)
+    p, reverse = plan(check_seq(seq))
     order = (2, 1, 0) if reverse else (0, 1, 2)
     k = _kernels.euler_angles(p, R, reverse, order, unit, (check, atol))
     if k is not None:

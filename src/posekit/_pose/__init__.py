@@ -39,12 +39,11 @@ from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
-from ._checks import FloatArray, _shape_str, boolean, describe, finite_scalar
-from .core._ops import eager_foreign, eager_other, tracing
-from .core.random import batch_shape
-from .core.rotations import check_rotations as check_rotations  # re-exported for the classes
-from .core.rotations import close_atol
-from .printing import SupportsWrite
+from .._checks import FloatArray, describe, finite_scalar, shape_str
+from .._checks.poses import close_atol
+from ..core._ops import eager_foreign, eager_other, tracing
+from ..core.random import batch_shape
+from ..printing import SupportsWrite
 
 _B = TypeVar("_B", bound="Batched")
 
@@ -133,22 +132,6 @@ def real_scalar(value: object, name: str) -> float:
         raise ValueError(
             f"{name}: expected a finite number, got an integer too large for a float"
         ) from None
-
-
-def check_flag(check: object) -> bool:
-    """The ``check=`` option of a constructor: a bool (:func:`~posekit._checks.boolean`)."""
-    if check is True or check is False:
-        return check
-    return boolean(check, "check")
-
-
-def first_bad(bad: Any) -> tuple[tuple[int, ...], str]:
-    """Index of the first true element of ``bad`` and its text for a message."""
-    b = np.asarray(bad)
-    if b.ndim == 0:
-        return (), ""
-    i = tuple(int(k) for k in np.argwhere(b)[0])
-    return i, f" (at batch index {i})"
 
 
 # -- arrays of other libraries ------------------------------------------------------------
@@ -316,7 +299,7 @@ def batch_broadcast(a: Any, b: Any, k: int, what: str, sa: Any, sb: Any) -> None
         np.broadcast_shapes(tuple(a.shape[: a.ndim - k]), tuple(b.shape[: b.ndim - k]))
     except ValueError:
         raise ValueError(
-            f"{what}: batch shapes {_shape_str(sa)} and {_shape_str(sb)} do not broadcast"
+            f"{what}: batch shapes {shape_str(sa)} and {shape_str(sb)} do not broadcast"
         ) from None
 
 
@@ -326,7 +309,7 @@ def _joined(xp: Any, objs: list[Any], k: int) -> Any:
     try:
         return xp.concat(parts, axis=0)
     except (ValueError, TypeError, RuntimeError):
-        shapes = ", ".join(_shape_str(p.shape) for p in objs)
+        shapes = ", ".join(shape_str(p.shape) for p in objs)
         raise ValueError(f"items: batch shapes {shapes} do not join along the first axis") from None
 
 
@@ -408,7 +391,7 @@ class Batched:
         except IndexError as exc:
             raise IndexError(
                 f"index {index!r} does not apply to a {type(self).__name__} of batch shape "
-                f"{_shape_str(self.shape)}: {exc}"
+                f"{shape_str(self.shape)}: {exc}"
             ) from None
         return type(self)._wrap(out)
 
@@ -454,7 +437,7 @@ class Batched:
         try:
             out = np.concatenate(parts, axis=0)
         except ValueError:
-            shapes = ", ".join(_shape_str(p.shape) for p in objs)
+            shapes = ", ".join(shape_str(p.shape) for p in objs)
             raise ValueError(
                 f"items: batch shapes {shapes} do not join along the first axis"
             ) from None
@@ -495,8 +478,8 @@ class Batched:
             np.broadcast_shapes(a.shape[: a.ndim - k], b.shape[: b.ndim - k])
         except ValueError:
             raise ValueError(
-                f"{what}: batch shapes {_shape_str(self.shape)} and "
-                f"{_shape_str(other.shape)} do not broadcast"
+                f"{what}: batch shapes {shape_str(self.shape)} and "
+                f"{shape_str(other.shape)} do not broadcast"
             ) from None
         return a, b
 
@@ -672,7 +655,7 @@ class Batched:
     def _repr_html_(self) -> str:
         title = type(self).__name__
         if self.shape:
-            title += f", batch shape {_shape_str(self.shape)}"
+            title += f", batch shape {shape_str(self.shape)}"
         return f"<pre>{title}\n{str(self).translate(_HTML_ESCAPES)}</pre>"
 
     def __reduce__(self) -> tuple[Any, ...]:
