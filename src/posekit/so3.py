@@ -34,13 +34,9 @@ from ._pose import (
     stacked,
 )
 from ._pose.matrices import MatrixPose, matrix_data
-from .core import _kernels
 from .core.quaternions import q2r, q2xyzw, r2q
 from .core.random import rand_r
 from .quaternion import UnitQuaternion
-
-#: Below this many entries (at least 9 per pose) a batch product cannot take a kernel.
-_KERNEL_SIZE = 9 * _kernels.THRESHOLD
 
 __all__ = ["SO3"]
 
