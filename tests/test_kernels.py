@@ -156,6 +156,108 @@ def test_trinv_and_se3_composition(rng, monkeypatch, dtype) -> None:
         pk.trinv(T)
 
 
+def adversarial_rotvecs(rng: np.random.Generator, n: int = N) -> np.ndarray:
+    """Rotation vectors: random, of every special angle about random axes (1e-12, pi -
+    1e-12, pi), zero, and the rest random."""
+    axes = rng.normal(size=(len(SPECIAL_ANGLES) * 8, 3))
+    axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
+    special = np.repeat(np.array(SPECIAL_ANGLES), 8)[:, None] * axes
+    return np.concatenate([special, np.zeros((2, 3)), rng.normal(size=(n, 3)) * 2.0])
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_angvec2r_and_angvec2tr(rng, monkeypatch, dtype) -> None:
+    w = adversarial_rotvecs(rng)
+    theta = np.linalg.norm(w, axis=-1)
+    theta[-10:] = rng.uniform(-50.0, 50.0, 10)  # any angle about any axis, negative too
+    v = w * rng.uniform(0.1, 10.0, (len(w), 1))  # axes of any length, zero with angle 0
+    theta, v = theta.astype(dtype), v.astype(dtype)
+    assert_ulps(*both(monkeypatch, pk.angvec2r, theta, v), 4)
+    got, want = both(monkeypatch, pk.angvec2tr, theta, v, unit="deg")
+    assert_ulps(got, want, 4)
+    np.testing.assert_array_equal(got[:, 3], want[:, 3])
+    np.testing.assert_array_equal(got[:, :3, 3], 0.0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_tr2angvec(rng, monkeypatch, dtype) -> None:
+    R = adversarial_rotations(rng).astype(dtype)
+    (t1, n1), (t2, n2) = both(monkeypatch, pk.tr2angvec, R)
+    assert_ulps(t1, t2, 4)
+    assert_ulps(n1, n2, 4)
+    T = np.tile(np.eye(4, dtype=dtype), (len(R), 1, 1))
+    T[:, :3, :3] = R
+    (t1, n1), (t2, n2) = both(monkeypatch, pk.tr2angvec, T, unit="deg", check=False)
+    assert_ulps(t1, t2, 4 * 180 / np.pi)
+    assert_ulps(n1, n2, 4)
+    i = len(R) - N - 3  # the identity: angle 0, axis 0
+    assert t1[i] == 0.0
+    assert np.all(n1[i] == 0.0)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_trexp_and_trlog(rng, monkeypatch, dtype) -> None:
+    w = adversarial_rotvecs(rng).astype(dtype)
+    assert_ulps(*both(monkeypatch, pk.trexp, w), 4)
+    xi = np.concatenate([rng.normal(size=(len(w), 3)).astype(dtype), w], axis=-1)
+    T, want = both(monkeypatch, pk.trexp, xi.reshape(2, -1, 6))
+    assert_ulps(T, want, 4)
+    np.testing.assert_array_equal(T[..., 3, :], want[..., 3, :])
+    R = adversarial_rotations(rng).astype(dtype)
+    for x in (T, R, T[..., :3, :3]):
+        for twist in (False, True):
+            assert_ulps(*both(monkeypatch, pk.trlog, x, twist), 8)
+    assert_ulps(*both(monkeypatch, pk.trlog, T, check=False, twist=True), 8)
+
+
+def test_trexp_hands_huge_and_tiny_vectors_to_the_numpy_path(rng, monkeypatch) -> None:
+    """|ω|² outside the float range: the NumPy path rescales (issue 10), bit for bit."""
+    n = rng.normal(size=(40, 3))
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    for scale in (1e-200, 1e200, 1e307):
+        w = n * scale
+        got, want = both(monkeypatch, pk.trexp, w)
+        np.testing.assert_array_equal(got, want)
+        theta = scale * np.linalg.norm(n, axis=-1)
+        assert np.isfinite(got).all()
+        got, want = both(monkeypatch, pk.angvec2r, theta, w)
+        np.testing.assert_array_equal(got, want)
+        R = pk.trexp(n * 1e-170)  # |q_v|² underflows: the NumPy path rescales it
+        (t1, n1), (t2, n2) = both(monkeypatch, pk.tr2angvec, R)
+        np.testing.assert_array_equal(n1, n2)
+        np.testing.assert_allclose(n1, n, atol=1e-15)
+        np.testing.assert_array_equal(t1, t2)
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    with pytest.raises(ValueError, match=r"x: expected a rotation vector whose norm"):
+        pk.trexp(np.full((40, 3), 1.5e308))
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_homtrans(rng, monkeypatch, dtype) -> None:
+    T = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
+    p = (rng.normal(size=(2, N // 2, 3)) * 10.0).astype(dtype)
+    assert_ulps(*both(monkeypatch, pk.homtrans, T, p), 4 * 10)
+    assert_ulps(*both(monkeypatch, pk.homtrans, T[..., :3, :3], p), 4 * 10)
+
+
+def test_new_kernels_are_taken(rng, monkeypatch) -> None:
+    """angvec2r, tr2angvec, trexp, trlog and homtrans run their kernels on a batch of a
+    kernel dtype; other forms get None (the NumPy path)."""
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    w = rng.normal(size=(50, 3))
+    T = pk.trexp(np.concatenate([w, w], axis=-1))
+    theta = np.linalg.norm(w, axis=-1)
+    assert _kernels.angvec(theta, w, "rad", False) is not None
+    assert _kernels.angvec(theta[:1], w, "rad", False) is None  # broadcasting: NumPy
+    assert _kernels.tr2angvec(T, "deg", True, None) is not None
+    assert _kernels.trexp(w) is not None
+    assert _kernels.trexp(w[:3]) is None  # (3, 3): a skew matrix, the NumPy path's test
+    assert _kernels.trlog(T, True, True, None) is not None
+    assert _kernels.trlog(T, 1, True, None) is None
+    assert _kernels.homtrans(T, w) is not None
+    assert _kernels.homtrans(T[0], w) is None  # one transform: NumPy's matrix product
+
+
 def test_kernels_are_used_and_fall_back(rng, monkeypatch) -> None:
     """A batch of kernel dtype takes the kernel; other inputs get None (the NumPy path)."""
     monkeypatch.setenv("POSEKIT_KERNELS", "always")
@@ -187,6 +289,14 @@ def test_always_requires_numba(monkeypatch) -> None:
         (pk.tr2rpy, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
         (pk.q2r, ("q",), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)\)"),
         (pk.qvmul, ("q", "v"), r"q: expected a non-zero quaternion.*\(at batch index \(2, 7\)"),
+        (pk.tr2angvec, ("R",), r"R: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
+        (pk.trlog, ("R",), r"T: expected a rotation matrix .* \(at batch index \(2, 7\)\)"),
+        (pk.trlog, ("T",), r"T: expected a rigid transform .* \(at batch index \(2, 7\)\)"),
+        (
+            pk.angvec2r,
+            ("theta", "z"),
+            r"v: expected a non-zero axis for a non-zero angle.*\(at batch index \(2, 7\)\)",
+        ),
     ],
 )
 def test_errors_are_those_of_the_numpy_path(rng, monkeypatch, f, args, message) -> None:
@@ -195,11 +305,17 @@ def test_errors_are_those_of_the_numpy_path(rng, monkeypatch, f, args, message) 
         "R": pk.q2r(_unit(rng, 40)).reshape(4, 10, 3, 3),
         "q": _unit(rng, 40).reshape(4, 10, 4),
         "v": rng.normal(size=(4, 10, 3)),
+        "T": pk.trexp(rng.normal(size=(4, 10, 6))),
+        "theta": rng.uniform(0.1, 3.0, (4, 10)),
     }
+    data["z"] = data["v"].copy()
     data["R"][2, 7] *= 1.01
-    data["q"][2, 7] = 0.0
+    data["q"][2, 7] = data["z"][2, 7] = 0.0
+    data["T"][2, 7, 3, 0] = 1e-3
     with pytest.raises(ValueError, match=message):
         f(*(data[a] for a in args))
+    if f in (pk.angvec2r, pk.trlog) and args != ("R",):
+        return
     data["R"][2, 7, 0, 0] = data["q"][2, 7, 0] = np.nan
     with pytest.raises(ValueError, match=r"expected finite numbers"):
         f(*(data[a] for a in args))
@@ -222,6 +338,11 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
         ("q2r", (q, 1e-30, 1e30), (3, 3)),
         ("qqmul", (q, q[::-1].copy()), (4,)),
         ("qvmul", (q, R[:, 0, :].copy(), 1e-30, 1e30), (3,)),
+        ("angvec", (q[:, 0].copy(), R[:, 0, :].copy(), 1.0, 1e-30, 1e30), (3, 3)),
+        ("trexp", (R[:, 0, :] * 3.0, 1e-30, 1e30), (3, 3)),
+        ("trlog_m", (R, 1e-4, True), (3, 3)),
+        ("trlog_v", (R, 1e-4, True), (3,)),
+        ("homtrans", (R, R[:, 1, :].copy()), (3,)),
     ]:
         a, b = (np.empty((len(R), *shape), dtype) for _ in range(2))
         inputs = [x for x in args if isinstance(x, np.ndarray)]
@@ -253,6 +374,9 @@ def test_generated_source_follows_the_formulas(monkeypatch) -> None:
     assert "def _hamilton(p, q):" in text
     assert "s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2" in text
     assert "ops" not in text.replace("_ops_", "")
+    assert "def rodrigues_axis(t, x, y, z, n2):" in text
+    assert "def _abc_twist(parts, m):" in text  # the flag bound: one return length
+    assert "_A = (F(1.0), F(-0.16666666666666666), " in text  # Taylor coefficients
 
     def _hamilton(p, q):
         return p

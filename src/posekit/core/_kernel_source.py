@@ -58,11 +58,14 @@ def _cache_dir() -> Any:
 
 def _formulas() -> list[Any]:
     """The formula functions the loops call (their dependencies follow them in)."""
-    from . import euler, quaternions, rotations, transforms
+    from . import angvec, euler, lie, quaternions, rotations, transforms
 
     return [
         transforms._inverse_entries,
         transforms.product_entries,
+        transforms.rotated_point,
+        angvec.rodrigues_axis,
+        angvec.quaternion_angvec,
         quaternions._r_entries,
         quaternions.shepperd_select,
         quaternions._hamilton,
@@ -71,6 +74,23 @@ def _formulas() -> list[Any]:
         euler._zyz_entries,
         euler._zyz_angles,
         euler.zyz_flip,
+        lie._parts,
+        lie._vmul,
+        lie._so3_log,
+        lie._d,
+        rotations.skew_entries,
+        rotations.hom_entries,
+    ]
+
+
+def _bound() -> list[tuple[Any, str, dict[str, Any]]]:
+    """Formula functions copied with arguments bound to constants (a flag that changes
+    the length of what they return): the function, the copy's name, the bindings."""
+    from . import lie
+
+    return [
+        (lie._abc, "_abc_rot", {"twist": False}),
+        (lie._abc, "_abc_twist", {"twist": True}),
     ]
 
 
@@ -90,11 +110,13 @@ def source(float_type: str) -> str:
     from ._ops import ScalarOps
 
     done: dict[str, str] = {}
-    consts: dict[str, float] = {}
+    consts: dict[str, Any] = {}
     for attr in ("atan2", "hypot", "sqrt", "cos", "sin", "wrap", "polar", "where"):
         _copy(getattr(ScalarOps, attr), f"_ops_{attr}", done, consts)
     for f in _formulas():
         _copy(f, f.__name__, done, consts)
+    for f, name, bind in _bound():
+        _copy(f, name, done, consts, bind=bind)
     for seq, p in _plans().items():
         for method in ("matrix", "extract"):
             _copy(getattr(type(p), method), f"{method}_{seq}", done, consts, p)
@@ -104,7 +126,7 @@ def source(float_type: str) -> str:
         "import numpy as np",
         "from numba import njit, prange",
         f"F = {float_type}",
-        *(f"{k} = F({v!r})" for k, v in sorted(consts.items())),
+        *(f"{k} = {_const(v)}" for k, v in sorted(consts.items())),
     ]
     bodies = dict(_LOOPS)
     for seq in _plans():
@@ -118,14 +140,28 @@ def source(float_type: str) -> str:
     return "\n\n\n".join(["\n".join(head), *done.values(), *loops]) + "\n"
 
 
+def _const(v: Any) -> str:
+    """The text of a constant: ``F(v)`` for a float, a tuple of those for a tuple."""
+    if isinstance(v, tuple):
+        return "(" + "".join(f"F({e!r}), " for e in v) + ")"
+    return f"F({v!r})"
+
+
 def _copy(
-    f: Any, name: str, done: dict[str, str], consts: dict[str, float], this: Any = None
+    f: Any,
+    name: str,
+    done: dict[str, str],
+    consts: dict[str, Any],
+    this: Any = None,
+    bind: dict[str, Any] | None = None,
 ) -> None:
     """Add the rewritten source of ``f`` under ``name``, and of what it calls, to ``done``.
 
     With ``this``, ``f`` is a method specialised to the object ``this``: its attributes
     (numbers, tuples, functions) become constants and calls, comprehensions over them
-    unroll.
+    unroll. ``bind`` maps arguments of ``f`` to constants: they leave the signature and
+    their uses become the constants (numba then drops the branches they rule out).
+    Module-level floats and tuples of floats that ``f`` reads become constants ``F(...)``.
     """
     import ast
     import inspect
@@ -147,6 +183,10 @@ def _copy(
     rw = _Rewrite()
     if this is not None:
         fn = _specialise(fn, this, rw.names)
+    if bind:
+        fn.args.args = [a for a in fn.args.args if a.arg not in bind]
+        for k, v in bind.items():
+            fn = _substitute(fn, ast.Name(k, ast.Load()), ast.Constant(v))
     fn = rw.visit(_unroll(fn))
     fn.name, fn.decorator_list = name, [ast.Name("njit", ast.Load())]
     done[name] = ""  # placeholder: recursion stops here, order follows dependencies
@@ -154,7 +194,11 @@ def _copy(
         v = f.__globals__.get(g, getattr(this, "__dict__", {}).get(g))
         if isinstance(v, types.FunctionType):
             _copy(v, g, done, consts)
-        elif isinstance(v, float):
+        elif isinstance(v, float) or (
+            isinstance(v, tuple) and v and all(type(e) is float for e in v)
+        ):
+            if consts.setdefault(g, v) != v:
+                raise ValueError(f"posekit kernels: two constants named {g}")
             consts[g] = v
     body = ast.unparse(ast.fix_missing_locations(fn))
     done.pop(name)
@@ -367,6 +411,15 @@ _READ_ROTATION = (
             continue"""
 )
 
+#: After :data:`_READ_ROTATION` of a 4x4 ``a``: pose ``i`` counted and skipped if, with
+#: ``check``, its bottom row is not ``(0, 0, 0, 1)`` to ``tol``.
+_BOTTOM = """
+        if check and a.shape[1] == 4:
+            b0, b1, b2, b3 = F(a[i, 3, 0]), F(a[i, 3, 1]), F(a[i, 3, 2]), F(a[i, 3, 3])
+            if not (max(abs(b0), abs(b1), abs(b2), abs(b3 - F(1.0))) <= tol):
+                bad += 1
+                continue"""
+
 #: The loop of a plan's angles: written in the order ``i0 i1 i2``, times ``g``.
 _ANGLES = (
     """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
@@ -452,6 +505,120 @@ _LOOPS = {
         e = _hamilton(p, q)
         for j in range(4):
             out[i, j] = e[j]
+    return bad
+""",
+    "angvec": """(th, v, out, f, lo, hi):
+    f, lo, hi = F(f), F(lo), F(hi)
+    bad = 0
+    for i in prange(v.shape[0]):
+        t = F(th[i]) * f
+        x, y, z = F(v[i, 0]), F(v[i, 1]), F(v[i, 2])
+        n2 = x * x + y * y + z * z
+        if x == 0.0 and y == 0.0 and z == 0.0 and t == 0.0:
+            n2 = F(1.0)
+        if not (lo <= n2 <= hi) or not (t - t == 0.0):
+            bad += 1
+            continue
+        e = rodrigues_axis(t, x, y, z, n2)
+        for j in range(9):
+            out[i, j // 3, j % 3] = e[j]
+        if out.shape[1] == 4:
+            for j in range(3):
+                out[i, j, 3] = out[i, 3, j] = 0.0
+            out[i, 3, 3] = 1.0
+    return bad
+""",
+    "tr2angvec": """(a, theta, axis, tol, check, f, lo):
+    tol, f, lo = F(tol), F(f), F(lo)
+    bad = 0
+    for i in prange(a.shape[0]):"""
+    + _READ_ROTATION
+    + """
+        w, x, y, z = shepperd_select(r)
+        n2 = x * x + y * y + z * z
+        if n2 < lo and not (x == 0.0 and y == 0.0 and z == 0.0):
+            bad += 1
+            continue
+        e = quaternion_angvec(w, x, y, z, n2, F(1.0))
+        theta[i] = e[0] / f
+        axis[i, 0], axis[i, 1], axis[i, 2] = e[1], e[2], e[3]
+    return bad
+""",
+    "homtrans": """(a, p, out):
+    for i in prange(p.shape[0]):
+        x, y, z = F(p[i, 0]), F(p[i, 1]), F(p[i, 2])
+        e = rotated_point("""
+    + _reads("a")
+    + """, x, y, z)
+        if a.shape[2] == 4:
+            for j in range(3):
+                out[i, j] = e[j] + F(a[i, j, 3])
+        else:
+            for j in range(3):
+                out[i, j] = e[j]
+    return 0
+""",
+    "trexp": """(a, out, lo, hi):
+    lo, hi = F(lo), F(hi)
+    bad = 0
+    for i in prange(a.shape[0]):
+        k = a.shape[1] - 3
+        x, y, z = F(a[i, k]), F(a[i, k + 1]), F(a[i, k + 2])
+        n2 = x * x + y * y + z * z
+        if not (lo <= n2 <= hi) and not (x == 0.0 and y == 0.0 and z == 0.0):
+            bad += 1
+            continue
+        r = math.sqrt(n2)
+        if k == 0:
+            c = _abc_rot(_parts(r, r), F(1.0))
+            e = rodrigues(c[0], c[1], x, y, z)
+            for j in range(9):
+                out[i, j // 3, j % 3] = e[j]
+        else:
+            c = _abc_twist(_parts(r, r), F(1.0))
+            e = rodrigues(c[0], c[1], x, y, z)
+            u = (F(a[i, 0]), F(a[i, 1]), F(a[i, 2]))
+            t = _vmul((x, y, z), u, c[2], c[3])
+            e = hom_entries(e, t)
+            for j in range(16):
+                out[i, j // 4, j % 4] = e[j]
+    return bad
+""",
+    "trlog_v": """(a, out, tol, check):
+    tol = F(tol)
+    bad = 0
+    for i in prange(a.shape[0]):"""
+    + _READ_ROTATION
+    + _BOTTOM
+    + """
+        w, theta = _so3_log(shepperd_select(r))
+        if a.shape[1] == 4:
+            t = (F(a[i, 0, 3]), F(a[i, 1, 3]), F(a[i, 2, 3]))
+            v = _vmul(w, t, F(-0.5), _d(theta))
+            out[i, 0], out[i, 1], out[i, 2] = v[0], v[1], v[2]
+            out[i, 3], out[i, 4], out[i, 5] = w[0], w[1], w[2]
+        else:
+            out[i, 0], out[i, 1], out[i, 2] = w[0], w[1], w[2]
+    return bad
+""",
+    "trlog_m": """(a, out, tol, check):
+    tol = F(tol)
+    bad = 0
+    for i in prange(a.shape[0]):"""
+    + _READ_ROTATION
+    + _BOTTOM
+    + """
+        w, theta = _so3_log(shepperd_select(r))
+        e = skew_entries(w[0], w[1], w[2])
+        for j in range(9):
+            out[i, j // 3, j % 3] = e[j]
+        if a.shape[1] == 4:
+            t = (F(a[i, 0, 3]), F(a[i, 1, 3]), F(a[i, 2, 3]))
+            v = _vmul(w, t, F(-0.5), _d(theta))
+            for j in range(3):
+                out[i, j, 3] = v[j]
+                out[i, 3, j] = 0.0
+            out[i, 3, 3] = 0.0
     return bad
 """,
     "qvmul": """(a, b, out, lo, hi):

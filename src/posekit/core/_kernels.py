@@ -238,6 +238,105 @@ def compose(a: Any, b: Any) -> Any:
     return out.reshape(a.shape)
 
 
+def angvec_args(theta: object, v: object, *args: Any, **kwargs: Any) -> bool:
+    """The ``kernel`` test of :func:`blockwise` for ``angvec2r(θ, v)``: θ ``(N,)`` and v
+    ``(N, 3)`` of one dtype (the kernel does not broadcast)."""
+    return type(v) is np.ndarray and v.dtype == getattr(theta, "dtype", None)
+
+
+def angvec(theta: object, v: object, unit: object, hom: bool) -> Any:
+    """:func:`~posekit.angvec2r` (``hom``: ``angvec2tr``) of a batch by the kernel, or None."""
+    if type(theta) is not np.ndarray or type(v) is not np.ndarray or theta.dtype != v.dtype:
+        return None
+    if theta.shape != v.shape[:-1]:
+        return None
+    a = _flat(v, (3,))
+    if a is None:
+        return None
+    from .._checks import unit_factor
+
+    try:
+        f = unit_factor(unit)
+    except ValueError:
+        return None
+    out = np.empty((len(a), 4, 4) if hom else (len(a), 3, 3), a.dtype)
+    if run("angvec", len(a), theta.reshape(-1), a, out, f, *_SAFE[a.dtype]):
+        return None
+    return out.reshape(*theta.shape, *out.shape[1:])
+
+
+def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
+    """:func:`~posekit.tr2angvec` of a batch by the kernel, ``(θ, n)``, or None."""
+    a = _flat(R, (3, 3))
+    if a is None:
+        a = _flat(R, (4, 4))
+    if a is None or type(check) is not bool:
+        return None
+    from .._checks import unit_factor
+    from .rotations import default_atol
+
+    try:
+        tol, f = default_atol(a, atol), unit_factor(unit)
+    except (TypeError, ValueError):
+        return None
+    theta, axis = np.empty(len(a), a.dtype), np.empty((len(a), 3), a.dtype)
+    if run("tr2angvec", len(a), a, theta, axis, tol, check, f, _SAFE[a.dtype][0]):
+        return None
+    batch = R.shape[:-2]  # type: ignore[attr-defined]
+    return theta.reshape(batch), axis.reshape(*batch, 3)
+
+
+def homtrans(T: object, points: object) -> Any:
+    """:func:`~posekit.homtrans` of N transforms (or rotations) and N points of one dtype by
+    the kernel, or None."""
+    if type(T) is not np.ndarray or T.ndim < 3 or T.shape[-2:] not in ((4, 4), (3, 3)):
+        return None
+    ab = _pair(T, points, T.shape[-2:], (3,))
+    if ab is None:
+        return None
+    out = np.empty((len(ab[1]), 3), T.dtype)
+    run("homtrans", len(out), *ab, out)
+    return out.reshape(points.shape)  # type: ignore[attr-defined]
+
+
+def trexp(x: object) -> Any:
+    """:func:`~posekit.trexp` of a batch of rotation vectors ``(..., 3)`` or twists
+    ``(..., 6)`` by the kernel, or None (the matrix forms take the NumPy path)."""
+    if type(x) is not np.ndarray or x.shape[-2:] == (3, 3):
+        return None
+    a = _flat(x, (3,))
+    if a is None:
+        a = _flat(x, (6,))
+    if a is None:
+        return None
+    n = 3 if a.shape[1] == 3 else 4
+    out = np.empty((len(a), n, n), a.dtype)
+    if run("trexp", len(a), a, out, *_SAFE[a.dtype]):
+        return None
+    return out.reshape(*x.shape[:-1], n, n)
+
+
+def trlog(T: object, twist: object, check: object, atol: object) -> Any:
+    """:func:`~posekit.trlog` of a batch by the kernel, or None."""
+    a = _flat(T, (3, 3))
+    if a is None:
+        a = _flat(T, (4, 4))
+    if a is None or type(check) is not bool or type(twist) is not bool:
+        return None
+    from .rotations import default_atol
+
+    try:
+        tol = default_atol(a, atol)
+    except (TypeError, ValueError):
+        return None
+    n = a.shape[-1]
+    shape = ((3,) if n == 3 else (6,)) if twist else (n, n)
+    out = np.empty((len(a), *shape), a.dtype)
+    if run("trlog_v" if twist else "trlog_m", len(a), a, out, tol, check):
+        return None
+    return out.reshape(*T.shape[:-2], *shape)  # type: ignore[attr-defined]
+
+
 def run(name: str, n: int, *args: Any) -> int:
     """Run kernel ``name`` over ``n`` poses (serial or threaded); the count of bad poses."""
     module = _module(args[0].dtype.itemsize == 4)

@@ -30,7 +30,11 @@ from .._checks import (
     raise_where,
     unit_factor,
 )
+from . import _kernels
 from ._ops import (
+    ArrayOps,
+    ScalarOps,
+    any_args,
     blockwise,
     cols,
     generic_in,
@@ -67,6 +71,22 @@ def rodrigues(a: Any, b: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
     )
 
 
+def rodrigues_axis(t: Any, x: Any, y: Any, z: Any, n2: Any, ops: Any) -> tuple[Any, ...]:
+    """Entries of :func:`angvec2r` of the angle ``t`` and the axis ``(x, y, z)`` of squared
+    norm ``n2 > 0``: Rodrigues' formula with ``1 - cos t = 2 sin²(t/2)``."""
+    n = ops.sqrt(n2)
+    sh = ops.sin(0.5 * t)
+    return rodrigues(ops.sin(t), 2.0 * sh * sh, x / n, y / n, z / n)
+
+
+def quaternion_angvec(w: Any, x: Any, y: Any, z: Any, n2: Any, m: Any, ops: Any) -> tuple[Any, ...]:
+    """``(θ, n_x, n_y, n_z)`` of the unit quaternion ``(w, m x, m y, m z)``, ``w >= 0``,
+    with ``n2 = x² + y² + z²``: ``θ = 2 atan2(m |v|, w)``, the axis 0 where ``v = 0``."""
+    n = ops.sqrt(n2)
+    d = ops.where(n > 0.0, n, 1.0)
+    return 2.0 * ops.atan2(m * n, w), x / d, y / d, z / d
+
+
 def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
     f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     tf = fast_float(theta)
@@ -83,6 +103,8 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
             sh = math.sin(0.5 * t)
             r = rodrigues(math.sin(t), 2.0 * sh * sh, e[0] / n, e[1] / n, e[2] / n)
             return matrix_out(r, None, np.float64, True) if hom else np.array(r).reshape(3, 3)
+    if (k := _kernels.angvec(theta, v, unit, hom)) is not None:
+        return k
     ta = as_real(theta, "theta") * f
     va = as_shaped(v, "v", (3,))
     try:
@@ -93,9 +115,7 @@ def _angvec(theta: object, v: object, unit: str, hom: bool) -> FloatArray:
         ) from None
     c, n2, _ = scaled([va[..., k] for k in range(3)], va.shape[:-1])
     raise_where((n2 == 0.0) & (ta != 0.0), _ZERO_AXIS)
-    na = np.sqrt(np.where(n2 == 0.0, 1.0, n2))
-    sh = np.sin(0.5 * ta)
-    r = rodrigues(np.sin(ta), 2.0 * sh * sh, c[0] / na, c[1] / na, c[2] / na)
+    r = rodrigues_axis(ta, c[0], c[1], c[2], np.where(n2 == 0.0, 1.0, n2), ArrayOps)
     return matrix_out(r, batch, np.result_type(ta, va), hom)
 
 
@@ -125,7 +145,7 @@ def _x_angvec2tr(xp: Any, theta: object, v: object, unit: str = "rad") -> Any:
     return _x_angvec(xp, theta, v, unit, True)
 
 
-@blockwise((0, 1), generic=_x_angvec2r)
+@blockwise((0, 1), generic=_x_angvec2r, kernel=_kernels.angvec_args)
 def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Rotation by ``theta`` about the axis ``v`` (Rodrigues' formula).
 
@@ -158,7 +178,7 @@ def angvec2r(theta: object, v: object, unit: str = "rad") -> FloatArray:
     return _angvec(theta, v, unit, False)
 
 
-@blockwise((0, 1), generic=_x_angvec2tr)
+@blockwise((0, 1), generic=_x_angvec2tr, kernel=_kernels.angvec_args)
 def angvec2tr(theta: object, v: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[angvec2r(θ, v), 0], [0, 1]]``.
 
@@ -246,18 +266,15 @@ def _x_tr2angvec(
     return ops.out(theta / f, 0), ops.out(axis, 1)
 
 
-@blockwise((2, None, None, None), generic=_x_tr2angvec)
+@blockwise((2, None, None, None), generic=_x_tr2angvec, kernel=any_args)
 def _tr2angvec(R: object, unit: str, check: object, atol: object) -> tuple[Any, FloatArray]:
+    if (k := _kernels.tr2angvec(R, unit, check, atol)) is not None:
+        return k
     f = 1.0 if type(unit) is str and unit == "rad" else unit_factor(unit)
     q, batch, dtype = shepperd(R, "R", check, atol)
     (x, y, z), n2, m = scaled(q[1:], batch)
     if batch is None:
-        n = math.sqrt(n2)
-        d = n if n > 0.0 else 1.0
-        angle = 2.0 * math.atan2(m * n, q[0])
-        return np.float64(angle / f), np.array((x / d, y / d, z / d))
-    na = np.sqrt(n2)
-    theta = 2.0 * np.arctan2(m * na, q[0])
-    da = np.where(na > 0.0, na, 1.0)
-    axis = stack_last((x / da, y / da, z / da), batch, dtype)
-    return (theta / f if f != 1.0 else theta), axis
+        angle, *n = quaternion_angvec(q[0], x, y, z, n2, m, ScalarOps)
+        return np.float64(angle / f), np.array(n)
+    theta, *axis = quaternion_angvec(q[0], x, y, z, n2, m, ArrayOps)
+    return (theta / f if f != 1.0 else theta), stack_last(axis, batch, dtype)

@@ -42,12 +42,14 @@ from typing import Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_where
+from . import _kernels
 from ._ops import (
     LAZY,
     ArrayOps,
     GenericOps,
     Ops,
     ScalarOps,
+    any_args,
     assemble,
     blockwise,
     cols,
@@ -300,7 +302,7 @@ def _x_trexp(xp: Any, x: object) -> Any:
     return ops.out(ops.assemble(hom_entries(r, t), 4), 2)
 
 
-@blockwise((1,), generic=_x_trexp)
+@blockwise((1,), generic=_x_trexp, kernel=any_args)
 def trexp(x: object) -> FloatArray:
     """Exponential map of so(3) or se(3): rotation vector or twist to rotation or transform.
 
@@ -333,6 +335,8 @@ def trexp(x: object) -> FloatArray:
     >>> pk.trexp([1, 2, 3, 0, 0, 0])[:3, 3]
     array([1., 2., 3.])
     """
+    if (k := _kernels.trexp(x)) is not None:
+        return k
     c, batch, dtype, xp = _tangent(x)
     u, n, m, theta = _rotvec(c[-3:], batch)
     a, b, *bc = _abc(_parts(theta, n, xp), m, xp, len(c) == 6)
@@ -391,7 +395,7 @@ def _x_trlog(
     return ops.out(ops.assemble(skew_entries(*w), 3), 2)
 
 
-@blockwise((2,), generic=_x_trlog)
+@blockwise((2,), generic=_x_trlog, kernel=any_args)
 def trlog(
     T: object, twist: bool = False, *, check: bool = True, atol: float | None = None
 ) -> FloatArray:
@@ -437,6 +441,8 @@ def trlog(
     >>> pk.trlog(pk.transl(1, 2, 3), twist=True)
     array([1., 2., 3., 0., 0., 0.])
     """
+    if (k := _kernels.trlog(T, twist, check, atol)) is not None:
+        return k
     q, batch, dtype = shepperd(T, "T", check, atol)
     xp = ScalarOps if batch is None else ArrayOps
     w, theta = _so3_log(q, xp)

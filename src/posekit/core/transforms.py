@@ -348,6 +348,16 @@ def _inverse_entries(e: list[Any]) -> tuple[Any, ...]:
     )
 
 
+def rotated_point(r: Any, x: Any, y: Any, z: Any) -> tuple[Any, Any, Any]:
+    """``R p`` from the nine entries of R (row-major) and ``p = (x, y, z)``: the product the
+    batched compiled kernel of :func:`homtrans` computes (the NumPy path is ``einsum``)."""
+    return (
+        r[0] * x + r[1] * y + r[2] * z,
+        r[3] * x + r[4] * y + r[5] * z,
+        r[6] * x + r[7] * y + r[8] * z,
+    )
+
+
 def product_entries(a: Any, b: Any) -> tuple[Any, ...]:
     """The top three rows of ``A B = [[R1 R2, R1 t2 + t1], [0, 1]]`` from those of two rigid
     transforms (twelve entries each, row-major): the product the batched compiled kernel
@@ -456,6 +466,8 @@ def homtrans(T: object, points: object) -> FloatArray:
         if xp is LAZY:
             return lazy(homtrans, T, points)
         return _x_homtrans(xp, T, points)
+    if (k := _kernels.homtrans(T, points)) is not None:
+        return k
     a = as_real(T, "T")
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         r, t = a[..., :3, :3], a[..., :3, 3]
