@@ -16,6 +16,7 @@ import numpy as np
 
 import posekit as pk
 
+from . import floors_copy
 from . import floors_numpy as fn
 from . import inputs as ins
 from .peers import (
@@ -73,6 +74,7 @@ def batch_case(
     """A batch case on the inputs ``keys``; ``edges`` are single-pose special inputs."""
     make = ins.make(*keys)
     mine = [numpy_path(v) for v in variants if v.lib == "posekit"][:1]
+    copy = [floors_copy.variant(v) for v in variants if v.lib == "posekit"][:1]
     return Case(
         name,
         title,
@@ -80,7 +82,7 @@ def batch_case(
         "batch",
         make,
         error,
-        (*variants[:1], *mine, *variants[1:]),
+        (*variants[:1], *mine, *variants[1:], *copy),
         ins.batch_edges(edges, make) if edges is not None else (lambda: []),
     )
 

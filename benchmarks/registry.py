@@ -33,6 +33,7 @@ LIBS = (
     "posekit.nocheck",
     "math",
     "numpy",
+    "copy",
     "spatialmath.base",
     "spatialmath",
     "scipy",
@@ -48,6 +49,7 @@ LABELS = {
     "posekit.nocheck": "posekit check=False",
     "math": "math floor",
     "numpy": "NumPy floor",
+    "copy": "copy floor",
     "spatialmath.base": "spatialmath.base",
     "spatialmath": "spatialmath classes",
     "scipy": "scipy default",
@@ -57,11 +59,13 @@ LABELS = {
     "pytransform3d.fast": "pytransform3d fast path",
     "quaternion": "numpy-quaternion",
 }
-#: Columns that are references, not peers: the two floors, posekit itself without the
+#: Columns that are references, not peers: the three floors (the copy floor of a batch:
+#: reading its input once and writing its output once, benchmarks/floors_copy.py),
+#: posekit itself without the
 #: validity check of the functions that read a rotation (what the check costs), and
 #: posekit's NumPy path (``POSEKIT_KERNELS=off``: what the compiled kernels gain; the
 #: posekit column takes them when numba is installed).
-FLOORS = ("math", "numpy", "posekit.nocheck", "posekit.numpy")
+FLOORS = ("math", "numpy", "copy", "posekit.nocheck", "posekit.numpy")
 PEERS = tuple(lib for lib in LIBS if lib != "posekit" and lib not in FLOORS)
 #: A peer's *fast path* column (its fastest equivalent call: input trusted or only checked,
 #: as posekit's, objects prepared where they store the input) and its default column.
@@ -74,6 +78,7 @@ _MODULE = {
     "posekit.numpy": ("posekit", "posekit"),
     "math": ("math", ""),
     "numpy": ("numpy", "numpy"),
+    "copy": ("numpy", "numpy"),
     "spatialmath.base": ("spatialmath.base", "spatialmath-python"),
     "spatialmath": ("spatialmath", "spatialmath-python"),
     "scipy": ("scipy.spatial.transform", "scipy"),
@@ -118,7 +123,8 @@ class Variant:
     posekit's convention. ``needs`` names a posekit attribute (e.g. ``"SE3"``) without
     which the variant is "not available" (it runs as soon as the attribute exists).
     ``call`` is what is timed; ``setup`` what ``prepare`` does beforehand, untimed, when
-    that is more than passing the inputs (an object built, a layout changed).
+    that is more than passing the inputs (an object built, a layout changed). A variant
+    with ``checked`` False (the copy floor, whose values mean nothing) is timed unchecked.
     """
 
     lib: str
@@ -127,6 +133,7 @@ class Variant:
     read: Callable[[Any], Any] = field(default=lambda r: r)
     needs: str = ""
     setup: str = ""
+    checked: bool = True
 
     @property
     def before(self) -> str:

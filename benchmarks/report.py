@@ -39,7 +39,10 @@ READING = """\
 - In parentheses: **posekit's time divided by that column's**; below 1 posekit is faster.
 - Floors: *math floor* computes the numbers with `math` on Python floats and builds the
   NumPy result (the least a Python function returning an array can spend); *NumPy floor* is
-  the same maths written directly with NumPy, without validation. *posekit check=False* is
+  the same maths written directly with NumPy, without validation; *copy floor* (batches)
+  reads each pose's input once and writes its output once, with sums for arithmetic, in a
+  loop compiled as posekit's kernels are (numba; a NumPy approximation, so labelled, without
+  it): no implementation can be faster. *posekit check=False* is
   posekit's own call without the validity test of a function that reads a rotation (the
   difference is what refusing a non-rotation costs); like the floors it is a reference, not
   a peer.

@@ -212,6 +212,9 @@ def check(checker: Checker, r: Result, n: int) -> Timed | None:
         r.status, r.detail = "error", o.error
         return None
     r.first, r.peak = o.seconds, o.peak
+    if not v.checked:
+        r.detail = "not checked: reads the input and writes the output, no maths"
+        return o.fn
     ref = checker.floor_reference(n) if checker.judged_by_floor(v) else checker.reference(n)
     err = error_of(checker.case, checker.inputs(n), ref, o.got)
     if not err <= ATOL:

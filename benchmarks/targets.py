@@ -3,7 +3,9 @@
 Single calls: every conversion within 1.5x of the ``math``-then-NumPy floor; faster than
 every peer on every case they share; ``SE3 * SE3`` within 2x of raw ``A @ B``.
 Batches: at least as fast as scipy, pytransform3d and numpy-quaternion on every case they
-share; peak extra memory at most 3x the output. And posekit must be correct everywhere.
+share; peak extra memory at most 3x the output; r2q, q2r, qqmul, tr2eul and eul2r within
+3x of the copy floor (reading the input once and writing the output once). And posekit
+must be correct everywhere.
 """
 
 from __future__ import annotations
@@ -17,6 +19,9 @@ from .runner import Result
 FLOOR_RATIO = 1.5
 SE3_PRODUCT_RATIO = 2.0
 MEMORY_RATIO = 3.0
+COPY_RATIO = 3.0
+#: The batch cases with a target against the copy floor (issue 12).
+COPY_CASES = ("r2q", "q2r", "qqmul", "tr2eul", "eul2r")
 BATCH_PEERS = ("scipy", "scipy.fast", "pytransform3d", "pytransform3d.fast", "quaternion")
 
 
@@ -95,6 +100,9 @@ def _batch(case: str, libs: dict[str, Result]) -> list[Verdict]:
         r = libs.get(lib)
         if r is not None and r.timed:
             out.append(_ratio(case, f"as fast as {LABELS[lib]}", mine, r, 1.0))
+    copy = libs.get("copy")
+    if mine.case.name in COPY_CASES and copy is not None and copy.timed:
+        out.append(_ratio(case, "within 3x of the copy floor", mine, copy, COPY_RATIO))
     if mine.mem is not None:
         out.append(
             Verdict(
