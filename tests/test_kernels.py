@@ -321,6 +321,35 @@ def test_errors_are_those_of_the_numpy_path(rng, monkeypatch, f, args, message) 
         f(*(data[a] for a in args))
 
 
+@pytest.mark.parametrize("check", [True, False])
+@pytest.mark.parametrize("f", [pk.r2q, pk.tr2angvec, pk.trlog, pk.tr2eul])
+def test_every_non_finite_entry_is_the_numpy_paths_error(rng, monkeypatch, f, check) -> None:
+    """With ``check`` the rotation test alone catches a NaN or infinity among the nine
+    rotation entries (its column's norm is not finite); the other seven entries of a 4x4
+    are summed; without ``check`` all are."""
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    T = np.tile(np.eye(4), (40, 1, 1))
+    T[:, :3, :3] = pk.q2r(_unit(rng, 40))
+    for x in (T, T[:, :3, :3].copy()):
+        for i, j in [(r, c) for r in range(len(x[0])) for c in range(len(x[0]))]:
+            for value in (np.nan, np.inf, -np.inf):
+                y = x.copy()
+                y[7, i, j] = value
+                with pytest.raises(ValueError, match=rf"expected finite.*\(7, {i}, {j}\)"):
+                    f(y, check=check)
+
+
+def test_kernel_conditions_are_branch_free(monkeypatch) -> None:
+    """``and``/``or`` of comparisons in a formula become ``&``/``|`` in its kernel (no
+    short-circuit branches; the same bools)."""
+    text = _kernel_source.source("float")
+    start = text.index("def single_rotation_ok(r, tol):")
+    body = text[start : text.index("\n\n", start)]
+    assert " and " not in body
+    assert ") & (" in body
+    assert "if type(t2) is float and t2 == F(0.0):" in text  # not a comparison of numbers
+
+
 def test_unsafe_norms_take_the_rescaling_path(monkeypatch) -> None:
     q = np.tile([1e-200, 0.0, 0.0, 1e-200], (20, 1))
     got, want = both(monkeypatch, pk.q2r, q)

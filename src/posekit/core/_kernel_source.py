@@ -246,6 +246,16 @@ class _Rewrite:
                     return ast.Call(ast.Name("F", ast.Load()), [n], [])
                 return n
 
+            def visit_BoolOp(s, n: ast.BoolOp) -> Any:
+                s.generic_visit(n)
+                if not all(_is_comparison(v) for v in n.values):
+                    return n
+                op: Any = ast.BitAnd() if isinstance(n.op, ast.And) else ast.BitOr()
+                out = n.values[0]
+                for v in n.values[1:]:
+                    out = ast.BinOp(out, op, v)
+                return out
+
             def visit_Return(s, n: ast.Return) -> Any:
                 if isinstance(n.value, ast.List):
                     n.value = ast.Tuple(n.value.elts, ast.Load())
@@ -353,6 +363,14 @@ def _substitute(node: Any, target: Any, value: Any) -> Any:
     return Sub().visit(node)
 
 
+def _is_comparison(node: Any) -> bool:
+    """Whether ``node`` is a comparison of numbers (``<``, ``==``, ...: a bool)."""
+    import ast
+
+    kinds = (ast.Lt, ast.LtE, ast.Gt, ast.GtE, ast.Eq, ast.NotEq)
+    return isinstance(node, ast.Compare) and all(isinstance(o, kinds) for o in node.ops)
+
+
 def _is_ops(node: Any) -> bool:
     import ast
 
@@ -379,6 +397,14 @@ def _reads(a: str) -> str:
     return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(3)) + ")"
 
 
+def _tree(terms: list[str]) -> str:
+    """The sum of ``terms`` added pairwise (a short chain of dependent additions)."""
+    while len(terms) > 1:
+        pairs = [terms[k : k + 2] for k in range(0, len(terms), 2)]
+        terms = [f"({p[0]} + {p[1]})" if len(p) == 2 else p[0] for p in pairs]
+    return terms[0]
+
+
 #: The loop of a plan's matrix: angles ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
 _MATRIX = """(x, out, f, i0, i1, i2):
     f = F(f)
@@ -396,15 +422,23 @@ _MATRIX = """(x, out, f, i0, i1, i2):
 
 #: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
 #: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with
-#: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``.
+#: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``. With
+#: ``check`` the nine need no test of their own: a NaN or infinite entry makes its
+#: column's squared norm NaN or infinite, which the test refuses. The sums that test the
+#: other entries are pairwise (a chain of nine additions cost as much as Shepperd's method).
 _READ_ROTATION = (
     """
-        t = 0.0
-        for j in range(a.shape[1]):
-            for m in range(a.shape[2]):
-                t += a[i, j, m]
         r = """
     + _reads("a")
+    + """
+        t = 0.0
+        if a.shape[1] == 4:
+            t = """
+    + _tree([f"a[i, {j}, 3]" for j in range(3)] + [f"a[i, 3, {j}]" for j in range(4)])
+    + """
+        if not check:
+            t = t + """
+    + _tree([f"r[{j}]" for j in range(9)])
     + """
         if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
             bad += 1
