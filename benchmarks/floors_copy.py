@@ -13,7 +13,7 @@ allocated in the timed call, as posekit's is. Without numba the column is a NumP
 approximation (a sum over each pose's inputs broadcast into the output), labelled as such.
 
 The inputs are the case's arrays with N poses, laid side by side as one ``(N, K)`` array
-beforehand (untimed: the same bytes are read); arrays without the batch axis (one
+beforehand (untimed: the same bytes are read), in their dtype; arrays without the batch axis (one
 transform for N points) are left out, being read once in all. The output width M is that
 of posekit's result on the same inputs, computed beforehand.
 """
@@ -66,7 +66,7 @@ def prepare_for(mine: Variant) -> Any:
     """The ``prepare`` of the copy floor of the case whose posekit variant is ``mine``."""
 
     def prepare(x: Inputs) -> Timed:
-        arrays = [np.asarray(v, dtype=float) for v in x.values() if isinstance(v, np.ndarray)]
+        arrays = [v for v in x.values() if isinstance(v, np.ndarray)]
         n = max(len(a) for a in arrays if a.ndim)
         a = np.ascontiguousarray(
             np.concatenate([b.reshape(n, -1) for b in arrays if b.ndim and len(b) == n], axis=1)
@@ -86,17 +86,17 @@ def _timed(a: np.ndarray, m: int) -> Timed:
         from posekit.core._kernels import PARALLEL
 
         loop = _loop(a.shape[1], m, n >= PARALLEL)
-        loop(a[:1], np.empty((1, m)))  # compiled (or loaded from the cache) beforehand
+        loop(a[:1], np.empty((1, m), a.dtype))  # compiled beforehand
 
         def call() -> np.ndarray:
-            out = np.empty((n, m))
+            out = np.empty((n, m), a.dtype)
             loop(a, out)
             return out
 
         return call
 
     def approx() -> np.ndarray:
-        out = np.empty((n, m))
+        out = np.empty((n, m), a.dtype)
         np.sum(a, axis=1, keepdims=True, out=out[:, :1])
         out[:, 1:] = out[:, :1]
         return out
