@@ -302,8 +302,8 @@ def homtrans(T: object, points: object) -> Any:
 def trexp(x: object) -> Any:
     """:func:`~posekit.trexp` of a batch of rotation vectors ``(..., 3)`` or twists
     ``(..., 6)`` by the kernel, or None (the matrix forms take the NumPy path)."""
-    if type(x) is not np.ndarray or x.shape[-2:] == (3, 3):
-        return None
+    if type(x) is not np.ndarray or x.ndim < 2 or x.shape[-2:] == (3, 3):
+        return None  # one vector (the single-pose path pays this test only), or skew
     a = _flat(x, (3,))
     if a is None:
         a = _flat(x, (6,))
@@ -318,6 +318,8 @@ def trexp(x: object) -> Any:
 
 def trlog(T: object, twist: object, check: object, atol: object) -> Any:
     """:func:`~posekit.trlog` of a batch by the kernel, or None."""
+    if type(T) is not np.ndarray or T.ndim < 3:
+        return None  # one matrix: the single-pose path pays this test only
     a = _flat(T, (3, 3))
     if a is None:
         a = _flat(T, (4, 4))
@@ -334,7 +336,7 @@ def trlog(T: object, twist: object, check: object, atol: object) -> Any:
     out = np.empty((len(a), *shape), a.dtype)
     if run("trlog_v" if twist else "trlog_m", len(a), a, out, tol, check):
         return None
-    return out.reshape(*T.shape[:-2], *shape)  # type: ignore[attr-defined]
+    return out.reshape(*T.shape[:-2], *shape)
 
 
 def run(name: str, n: int, *args: Any) -> int:
