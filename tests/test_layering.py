@@ -18,6 +18,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "posekit"
 
 CORE = [
+    "core._kernel_loops",
     "core._kernel_source",
     "core._kernels",
     "core._ops",
