@@ -6,9 +6,10 @@ No maths lives here. For each kernel, :func:`source` copies the formula function
 argument becomes a module-level namespace of the :class:`~posekit.core._ops.ScalarOps`
 functions, also copied; a float literal ``c`` becomes ``F(c)``, so that a float32 kernel
 computes in float32 as NumPy does with Python floats; a returned list becomes a tuple; a
-comprehension of known length becomes a tuple display), then
-appends a loop over the poses (:data:`_LOOPS`: reads, one formula call, writes, a count of
-the poses the validated path must see). The module is written to a file named by the hash
+comprehension of known length becomes a tuple display; ``and``/``or`` of comparisons
+become ``&``/``|``), then appends a loop over the poses
+(:mod:`posekit.core._kernel_loops`: reads, one formula call, writes, a count of the poses
+the validated path must see). The module is written to a file named by the hash
 of its text, imported, and its loops compiled by numba with ``cache=True``: a changed
 formula is a new file, so a stale cache cannot be read. Each loop is compiled twice,
 serial and with ``prange`` (bit-identical: every pose is computed alone).
@@ -18,6 +19,8 @@ from __future__ import annotations
 
 import sys
 from typing import Any
+
+from ._kernel_loops import ANGLES, LOOPS, MATRIX
 
 
 def load(text: str) -> Any:
@@ -59,11 +62,14 @@ def _cache_dir() -> Any:
 def _formulas() -> list[Any]:
     """The formula functions the loops call (their dependencies follow them in)."""
     from .._checks import poses
-    from . import euler, quaternions, transforms
+    from . import angvec, euler, lie, quaternions, rotations, transforms
 
     return [
         transforms._inverse_entries,
         transforms.product_entries,
+        transforms.rotated_point,
+        angvec.rodrigues_axis,
+        angvec.quaternion_angvec,
         quaternions.r_entries,
         quaternions.shepperd_select,
         quaternions._hamilton,
@@ -72,6 +78,23 @@ def _formulas() -> list[Any]:
         euler._zyz_entries,
         euler._zyz_angles,
         euler.zyz_flip,
+        lie._parts,
+        lie._vmul,
+        lie._so3_log,
+        lie._d,
+        rotations.skew_entries,
+        rotations.hom_entries,
+    ]
+
+
+def _bound() -> list[tuple[Any, str, dict[str, Any]]]:
+    """Formula functions copied with arguments bound to constants (a flag that changes
+    the length of what they return): the function, the copy's name, the bindings."""
+    from . import lie
+
+    return [
+        (lie._abc, "_abc_rot", {"twist": False}),
+        (lie._abc, "_abc_twist", {"twist": True}),
     ]
 
 
@@ -91,11 +114,13 @@ def source(float_type: str) -> str:
     from ._ops import ScalarOps
 
     done: dict[str, str] = {}
-    consts: dict[str, float] = {}
+    consts: dict[str, Any] = {}
     for attr in ("atan2", "hypot", "sqrt", "cos", "sin", "wrap", "polar", "where"):
         _copy(getattr(ScalarOps, attr), f"_ops_{attr}", done, consts)
     for f in _formulas():
         _copy(f, f.__name__, done, consts)
+    for f, name, bind in _bound():
+        _copy(f, name, done, consts, bind=bind)
     for seq, p in plans().items():
         for method in ("matrix", "extract"):
             _copy(getattr(type(p), method), f"{method}_{seq}", done, consts, p)
@@ -105,12 +130,12 @@ def source(float_type: str) -> str:
         "import numpy as np",
         "from numba import njit, prange",
         f"F = {float_type}",
-        *(f"{k} = F({v!r})" for k, v in sorted(consts.items())),
+        *(f"{k} = {_const(v)}" for k, v in sorted(consts.items())),
     ]
-    bodies = dict(_LOOPS)
+    bodies = dict(LOOPS)
     for seq in plans():
-        bodies[f"mat_{seq}"] = _MATRIX.replace("PLAN", f"matrix_{seq}")
-        bodies[f"ang_{seq}"] = _ANGLES.replace("PLAN", f"extract_{seq}")
+        bodies[f"mat_{seq}"] = MATRIX.replace("PLAN", f"matrix_{seq}")
+        bodies[f"ang_{seq}"] = ANGLES.replace("PLAN", f"extract_{seq}")
     loops = [
         f"@njit(cache=True{par})\ndef {name}_{s}{body}"
         for name, body in bodies.items()
@@ -119,14 +144,28 @@ def source(float_type: str) -> str:
     return "\n\n\n".join(["\n".join(head), *done.values(), *loops]) + "\n"
 
 
+def _const(v: Any) -> str:
+    """The text of a constant: ``F(v)`` for a float, a tuple of those for a tuple."""
+    if isinstance(v, tuple):
+        return "(" + "".join(f"F({e!r}), " for e in v) + ")"
+    return f"F({v!r})"
+
+
 def _copy(
-    f: Any, name: str, done: dict[str, str], consts: dict[str, float], this: Any = None
+    f: Any,
+    name: str,
+    done: dict[str, str],
+    consts: dict[str, Any],
+    this: Any = None,
+    bind: dict[str, Any] | None = None,
 ) -> None:
     """Add the rewritten source of ``f`` under ``name``, and of what it calls, to ``done``.
 
     With ``this``, ``f`` is a method specialised to the object ``this``: its attributes
     (numbers, tuples, functions) become constants and calls, comprehensions over them
-    unroll.
+    unroll. ``bind`` maps arguments of ``f`` to constants: they leave the signature and
+    their uses become the constants (numba then drops the branches they rule out).
+    Module-level floats and tuples of floats that ``f`` reads become constants ``F(...)``.
     """
     import ast
     import inspect
@@ -148,6 +187,10 @@ def _copy(
     rw = _Rewrite()
     if this is not None:
         fn = _specialise(fn, this, rw.names)
+    if bind:
+        fn.args.args = [a for a in fn.args.args if a.arg not in bind]
+        for k, v in bind.items():
+            fn = _substitute(fn, ast.Name(k, ast.Load()), ast.Constant(v))
     fn = rw.visit(_unroll(fn))
     fn.name, fn.decorator_list = name, [ast.Name("njit", ast.Load())]
     done[name] = ""  # placeholder: recursion stops here, order follows dependencies
@@ -155,7 +198,11 @@ def _copy(
         v = f.__globals__.get(g, getattr(this, "__dict__", {}).get(g))
         if isinstance(v, types.FunctionType):
             _copy(v, g, done, consts)
-        elif isinstance(v, float):
+        elif isinstance(v, float) or (
+            isinstance(v, tuple) and v and all(type(e) is float for e in v)
+        ):
+            if consts.setdefault(g, v) != v:
+                raise ValueError(f"posekit kernels: two constants named {g}")
             consts[g] = v
     body = ast.unparse(ast.fix_missing_locations(fn))
     done.pop(name)
@@ -202,6 +249,16 @@ class _Rewrite:
                 if type(n.value) is float:
                     return ast.Call(ast.Name("F", ast.Load()), [n], [])
                 return n
+
+            def visit_BoolOp(s, n: ast.BoolOp) -> Any:
+                s.generic_visit(n)
+                if not all(_is_comparison(v) for v in n.values):
+                    return n
+                op: Any = ast.BitAnd() if isinstance(n.op, ast.And) else ast.BitOr()
+                out = n.values[0]
+                for v in n.values[1:]:
+                    out = ast.BinOp(out, op, v)
+                return out
 
             def visit_Return(s, n: ast.Return) -> Any:
                 if isinstance(n.value, ast.List):
@@ -310,6 +367,14 @@ def _substitute(node: Any, target: Any, value: Any) -> Any:
     return Sub().visit(node)
 
 
+def _is_comparison(node: Any) -> bool:
+    """Whether ``node`` is a comparison of numbers (``<``, ``==``, ...: a bool)."""
+    import ast
+
+    kinds = (ast.Lt, ast.LtE, ast.Gt, ast.GtE, ast.Eq, ast.NotEq)
+    return isinstance(node, ast.Compare) and all(isinstance(o, kinds) for o in node.ops)
+
+
 def _is_ops(node: Any) -> bool:
     import ast
 
@@ -324,151 +389,3 @@ def _is_docstring(node: Any) -> bool:
         and isinstance(node.value, ast.Constant)
         and isinstance(node.value.value, str)
     )
-
-
-def _top(a: str) -> str:
-    """The twelve entries of the top three rows of the 4x4 pose i of ``a``."""
-    return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(4)) + ")"
-
-
-def _reads(a: str) -> str:
-    """``(F(a[i, 0, 0]), F(a[i, 0, 1]), ...)``: the nine rotation entries of pose i."""
-    return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(3)) + ")"
-
-
-#: The loop of a plan's matrix: angles ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
-_MATRIX = """(x, out, f, i0, i1, i2):
-    f = F(f)
-    bad = 0
-    for i in prange(x.shape[0]):
-        a, b, c = F(x[i, i0]) * f, F(x[i, i1]) * f, F(x[i, i2]) * f
-        if not (a + b + c - (a + b + c) == 0.0):
-            bad += 1
-            continue
-        e = PLAN(a, b, c)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-    return bad
-"""
-
-#: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
-#: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with
-#: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``.
-_READ_ROTATION = (
-    """
-        t = 0.0
-        for j in range(a.shape[1]):
-            for m in range(a.shape[2]):
-                t += a[i, j, m]
-        r = """
-    + _reads("a")
-    + """
-        if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
-            bad += 1
-            continue"""
-)
-
-#: The loop of a plan's angles: written in the order ``i0 i1 i2``, times ``g``.
-_ANGLES = (
-    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
-    tol, lock, g = F(tol), F(lock), F(g)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + """
-        e = PLAN(r, zero_last, lock)
-        if flip:
-            e = zyz_flip(r, e, lock)
-        out[i, 0], out[i, 1], out[i, 2] = e[i0] * g, e[i1] * g, e[i2] * g
-    return bad
-"""
-)
-
-#: The loops: signature and body (the ``def name_s`` is added by :func:`source`). Each
-#: returns the number of poses that the NumPy path must see (its checks, its rescaling).
-_LOOPS = {
-    "trinv": """(a, out):
-    bad = 0
-    for i in prange(a.shape[0]):
-        t = 0.0
-        for j in range(4):
-            for m in range(4):
-                t += a[i, j, m]
-        if not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _inverse_entries("""
-    + _top("a")
-    + """)
-        for j in range(16):
-            out[i, j // 4, j % 4] = e[j]
-    return bad
-""",
-    "compose": """(a, b, out):
-    for i in prange(a.shape[0]):
-        e = product_entries("""
-    + _top("a")
-    + ", "
-    + _top("b")
-    + """)
-        for j in range(12):
-            out[i, j // 4, j % 4] = e[j]
-        out[i, 3, 0], out[i, 3, 1], out[i, 3, 2], out[i, 3, 3] = 0.0, 0.0, 0.0, 1.0
-    return 0
-""",
-    "r2q": """(a, out, tol, check):
-    tol = F(tol)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + """
-        q = shepperd_select(r)
-        for j in range(4):
-            out[i, j] = q[j]
-    return bad
-""",
-    "q2r": """(a, out, lo, hi):
-    lo, hi = F(lo), F(hi)
-    bad = 0
-    for i in prange(a.shape[0]):
-        w, x, y, z = F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3])
-        n2 = w * w + x * x + y * y + z * z
-        if not (lo <= n2 <= hi):
-            bad += 1
-            continue
-        e = r_entries(w, x, y, z, F(2.0) / n2)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-    return bad
-""",
-    "qqmul": """(a, b, out):
-    bad = 0
-    for i in prange(a.shape[0]):
-        p = (F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3]))
-        q = (F(b[i, 0]), F(b[i, 1]), F(b[i, 2]), F(b[i, 3]))
-        t = p[0] + p[1] + p[2] + p[3] + q[0] + q[1] + q[2] + q[3]
-        if not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _hamilton(p, q)
-        for j in range(4):
-            out[i, j] = e[j]
-    return bad
-""",
-    "qvmul": """(a, b, out, lo, hi):
-    lo, hi = F(lo), F(hi)
-    bad = 0
-    for i in prange(a.shape[0]):
-        q = (F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3]))
-        v = (F(b[i, 0]), F(b[i, 1]), F(b[i, 2]))
-        n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
-        t = v[0] + v[1] + v[2]
-        if not (lo <= n2 <= hi) or not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _rotate(q, v, F(2.0) / n2)
-        for j in range(3):
-            out[i, j] = e[j]
-    return bad
-""",
-}
