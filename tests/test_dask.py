@@ -218,12 +218,10 @@ def test_broadcasting_with_numpy_and_single_poses() -> None:
 
 def test_value_checks_raise_at_compute_time_naming_the_argument() -> None:
     bad = X["R"].copy()
-    bad[70] *= 2.0  # in the second chunk, index 6 there
+    bad[70] *= 2.0  # in the second chunk, index 6 there: the message names 70
     out = pk.r2q(lazy(bad))  # nothing raised yet
     with pytest.raises(
-        ValueError,
-        match=r"^R: expected a rotation matrix.*\(at batch index \(6,\)\) "
-        r"\[batch index within its dask chunk\]",
+        ValueError, match=r"^R: expected a rotation matrix.*\(at batch index \(70,\)\)$"
     ):
         out.compute(scheduler="sync")
     q = X["q"].copy()

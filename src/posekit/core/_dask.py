@@ -15,8 +15,11 @@ Python numbers) returns a lazy ``dask.array.Array`` at once, nothing computed:
 - Static checks (dtype, pose shape, options such as ``unit`` or ``seq``) raise at once,
   with the NumPy path's messages. **Value checks** (finite entries, "is a rotation",
   non-zero quaternions, ...) **raise at compute time**, the ``ValueError`` of the NumPy
-  path naming the argument; its batch index counts from the start of the dask chunk the
-  offending pose is in (the message says so).
+  path naming the argument, and its index is the offender's index in the whole batch
+  (each block reads its offsets from tiny lazy ``arange`` marks, one per batch
+  dimension). Only an argument broadcast along a batch dimension split into several
+  chunks (size 1 beside a longer batch) leaves the index within the chunk (the message
+  then says so).
 - The averages :func:`~posekit.qmean` and :func:`~posekit.trmean` reduce over the whole
   batch: they refuse a dask array with a ``TypeError`` naming the argument and saying to
   compute it first (``pk.qmean(q.compute())``), rather than computing it silently; so
@@ -206,12 +209,14 @@ def _gufunc(
         names = [f"o{m}_{j}" for j in range(o.ndim - 1)]
         sizes.update(zip(names, o.shape[1:], strict=True))
         sig_out.append("(" + ",".join(names) + ")")
-    signature = ",".join(sig_in) + "->" + ",".join(sig_out)
-    block = _Block(f, args, kwargs, lazy)
+    marks = _marks(ins, cores)
+    signature = ",".join(sig_in + ["()"] * len(marks)) + "->" + ",".join(sig_out)
+    block = _Block(f, args, kwargs, lazy, cores)
     return da.apply_gufunc(  # type: ignore[no-untyped-call,unused-ignore]
         block,
         signature,
         *ins,
+        *marks,
         output_sizes=sizes,
         vectorize=False,
         allow_rechunk=False,
@@ -245,25 +250,124 @@ def _aligned(arrays: list[Any], cores: list[int]) -> list[Any]:
     return out
 
 
+def _marks(arrays: list[Any], cores: list[int]) -> list[Any]:
+    """One lazy ``arange`` per batch dimension of the blockwise map (the arrays of
+    :func:`_aligned`), chunked as that dimension and shaped to broadcast along it alone:
+    a block's first entry of each is its offset in the whole batch (for :func:`located`).
+    Tiny: one integer per pose along one dimension."""
+    import dask.array as da
+
+    batches = [
+        (a.shape[: a.ndim - t], a.chunks[: a.ndim - t]) for a, t in zip(arrays, cores, strict=True)
+    ]
+    nb = max(len(b) for b, _ in batches)
+    chunks: list[Any] = [(1,)] * nb
+    for b, c in batches:
+        for j, n in enumerate(b):
+            if n > 1:
+                chunks[nb - len(b) + j] = c[j]
+    out = []
+    for j, c in enumerate(chunks):
+        m = da.arange(sum(c), chunks=(c,))  # type: ignore[no-untyped-call,unused-ignore]
+        out.append(m[(slice(None),) + (None,) * (nb - 1 - j)])
+    return out
+
+
 class _Block:
     """The function a block runs: ``f`` of the NumPy blocks, the other arguments fixed.
 
-    A ``ValueError`` (a value check) is raised again with a note that its batch index
-    counts within the dask chunk.
+    The last ``len(marks)`` blocks are the index marks of :func:`_marks`: a
+    ``ValueError`` (a value check) is raised again with its batch index made global
+    (:func:`located`).
     """
 
     def __init__(
-        self, f: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any], lazy: list[int]
+        self,
+        f: Callable[..., Any],
+        args: tuple[Any, ...],
+        kwargs: dict[str, Any],
+        lazy: list[int],
+        cores: list[int],
     ) -> None:
-        self.f, self.kwargs, self.lazy = f, kwargs, lazy
+        self.f, self.kwargs, self.lazy, self.cores = f, kwargs, lazy, cores
         self.fixed = [None if k in lazy else a for k, a in enumerate(args)]
         self.__name__ = f"posekit.{f.__name__}"
 
     def __call__(self, *blocks: Any) -> Any:
+        n = len(self.lazy)
         full = list(self.fixed)
-        for k, b in zip(self.lazy, blocks, strict=True):
+        for k, b in zip(self.lazy, blocks[:n], strict=True):
             full[k] = b
-        try:
-            return self.f(*full, **self.kwargs)
-        except ValueError as exc:
-            raise ValueError(f"{exc} [batch index within its dask chunk]") from None
+        return located(
+            self.f, full, self.kwargs, blocks[n:], list(zip(blocks[:n], self.cores, strict=True))
+        )
+
+
+_BATCH_INDEX = " (at batch index ("
+_ENTRY_INDEX = " at index ("
+
+
+def located(
+    f: Callable[..., Any],
+    args: list[Any],
+    kwargs: dict[str, Any],
+    marks: tuple[Any, ...],
+    blocks: list[tuple[Any, int]],
+) -> Any:
+    """``f(*args, **kwargs)`` on the NumPy blocks of one dask block, whose value checks
+    name an index within the block: raised again with the index in the whole batch (the
+    block's offsets read from its ``marks``, one per batch dimension, right-aligned).
+
+    ``blocks`` are the batched arguments' blocks with their numbers of pose dimensions.
+    An entry index (``at index (...)``, of a non-finite entry) is offset along the batch
+    dimensions of the block holding that entry. A batch index is ambiguous where an
+    argument is broadcast along a batch dimension split into several chunks (size 1
+    beside a longer batch): it is then left as it is, and the message says that it
+    counts within the chunk.
+    """
+    try:
+        return f(*args, **kwargs)
+    except ValueError as exc:
+        message = str(exc)
+        found, pose = _index(message, _ENTRY_INDEX), 0
+        if found is not None:  # the block holding that non-finite entry
+            local = found[2]
+            blocks = [(b, t) for b, t in blocks if b.ndim == len(local) and _bad_at(b, local)]
+            blocks, pose = blocks[:1], (blocks[0][1] if blocks else 0)
+        elif (found := _index(message, _BATCH_INDEX)) is not None:
+            local = found[2]
+        if found is None or not blocks:
+            raise
+        starts = [int(m.flat[0]) if m.size else 0 for m in marks]
+        for b, t in blocks:
+            batch = b.shape[: b.ndim - t]
+            for j, n in enumerate(batch):
+                pos = len(marks) - len(batch) + j
+                if n == 1 and marks[pos].shape[0] > 1 and starts[pos] > 0:
+                    raise ValueError(f"{message} [batch index within its dask chunk]") from None
+        nbatch = len(local) - pose
+        offsets = (starts[len(starts) - nbatch :] if nbatch else []) + [0] * pose
+        where = tuple(i + o for i, o in zip(local, offsets, strict=True))
+        raise ValueError(message[: found[0]] + str(where) + message[found[1] :]) from None
+
+
+def _index(message: str, key: str) -> tuple[int, int, list[int]] | None:
+    """Where the index tuple after ``key`` in ``message`` starts and ends, and its
+    integers; None if there is none."""
+    start = message.find(key)
+    if start < 0:
+        return None
+    start += len(key) - 1
+    end = message.find(")", start) + 1
+    try:
+        return start, end, [int(i) for i in message[start + 1 : end - 1].split(",") if i.strip()]
+    except ValueError:
+        return None
+
+
+def _bad_at(b: Any, index: list[int]) -> bool:
+    """Whether entry ``index`` of the NumPy block ``b`` is NaN or infinite."""
+    try:
+        return not bool(np.isfinite(b[tuple(index)]))
+    except (IndexError, TypeError):
+        return False
