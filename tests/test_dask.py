@@ -251,10 +251,6 @@ def test_static_checks_raise_at_once() -> None:
 
 
 def test_refusals() -> None:
-    with pytest.raises(TypeError, match=r"q: qmean reduces .*pk\.qmean\(q\.compute\(\)\)"):
-        pk.qmean(lazy(X["q"]))
-    with pytest.raises(TypeError, match=r"T: trmean reduces over the whole batch"):
-        pk.trmean(lazy(X["T"]), np.ones(N))
     with pytest.raises(TypeError, match=r"R: this function does not take a dask array"):
         pk.SO3(lazy(X["R"]))
     xps = pytest.importorskip("array_api_strict")

@@ -20,13 +20,14 @@ Python numbers) returns a lazy ``dask.array.Array`` at once, nothing computed:
   dimension). Only an argument broadcast along a batch dimension split into several
   chunks (size 1 beside a longer batch) leaves the index within the chunk (the message
   then says so).
-- The averages :func:`~posekit.qmean` and :func:`~posekit.trmean` reduce over the whole
-  batch: they refuse a dask array with a ``TypeError`` naming the argument and saying to
-  compute it first (``pk.qmean(q.compute())``), rather than computing it silently; so
-  does every function without a lazy path (the classes, through
-  :func:`posekit._checks.as_real`). (A chunked Markley sum then one 4x4 eigenproblem is
-  possible; not done: its sums would not equal NumPy's bit for bit, and the weight
-  scaling and tie check would need lazy versions.)
+- The averages :func:`~posekit.qmean` and :func:`~posekit.trmean` reduce over the batch
+  in two lazy stages (:func:`mean`): each block gives its partial sums (``Σ w q qᵀ``, and
+  ``Σ w t``, ``Σ w`` for transforms, scaled by powers of two per block), then one small
+  task per output block adds them up and solves the 4x4 eigenproblem. No task holds more
+  than a block; the result equals NumPy's to rounding (the sums are added in another
+  order), not bit for bit. Functions without a lazy path (the classes, through
+  :func:`posekit._checks.as_real`) refuse a dask array with a ``TypeError`` saying to
+  compute it first.
 
 Dask is imported only here, and this module only when a dask array reaches a core
 function: ``import posekit`` never imports dask.
@@ -129,7 +130,7 @@ _VARIABLE: dict[str, Callable[[tuple[Any, ...]], tuple[int | None, ...]]] = {
 }
 
 
-#: The averages reduce over the batch: refused, with the name of their pose argument.
+#: The averages reduce over the batch (:func:`mean`), with the name of their pose argument.
 REDUCTIONS = {"qmean": "q", "trmean": "T"}
 
 
@@ -157,11 +158,7 @@ def apply(f: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any]) 
     """
     name = f.__name__
     if name in REDUCTIONS:
-        arg = REDUCTIONS[name]
-        raise TypeError(
-            f"{arg}: {name} reduces over the whole batch and does not take a dask array; "
-            f"compute it first: pk.{name}({arg}.compute())"
-        )
+        return mean(f, *args, **kwargs)
     for key, v in kwargs.items():
         if is_dask(v):
             raise TypeError(f"{key}: pass dask arrays positionally to {name}, not by keyword")
@@ -177,6 +174,133 @@ def apply(f: Callable[..., Any], args: tuple[Any, ...], kwargs: dict[str, Any]) 
     if not isinstance(meta, (np.ndarray, tuple)):
         return meta  # isrot / ishom of a non-pose shape: plain False, as on NumPy
     return _gufunc(f, args, kwargs, lazy, tr, meta)
+
+
+def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -> Any:
+    """``qmean`` or ``trmean`` (``f``) of a dask batch, lazily, in two stages: each block
+    gives its partial sums (:func:`~posekit.core.average.mean_parts`), then one small
+    task per output block sums those of its blocks and solves the 4x4 eigenproblems
+    (:func:`~posekit.core.average.mean_finish`). Static checks (shapes, dtypes, axis,
+    an empty batch, NumPy weights) raise at once; value checks at compute time, with
+    the offender's index in the whole batch (:func:`located`)."""
+    import dask.array as da
+
+    from .._checks import as_real
+    from .average import _axes, _nonempty
+
+    name, arg = f.__name__, REDUCTIONS[f.__name__]
+    x = x if is_dask(x) else da.from_array(as_real(x, arg, finite=False))  # type: ignore[no-untyped-call,unused-ignore]
+    f(_identities(x), None, axis)  # the static checks of x and axis, on a batch of ones
+    core = 1 if name == "qmean" else 2
+    batch = tuple(x.shape[: x.ndim - core])
+    axes = _axes(axis, len(batch))
+    _nonempty(batch, axes, arg, "quaternion" if core == 1 else "pose")
+    w = None if weights is None else _mean_weights(weights, batch, axes)
+    ins = _aligned([x] if w is None else [x, w], [core] if w is None else [core, 0])
+    marks = _marks(ins, [core, 0][: len(ins)])
+    idx = tuple(f"b{j}" for j in range(len(batch)))
+    pairs: list[Any] = [ins[0], (*idx, *(f"t{j}" for j in range(core)))]
+    if w is not None:
+        pairs += [ins[1], idx]
+    dtype = x.dtype
+    n = 0 if core == 1 else x.shape[-1]
+    P = da.blockwise(  # type: ignore[no-untyped-call,unused-ignore]
+        _Stage(name, axes, w is not None, len(ins)),
+        (*idx, "k"),
+        *pairs,
+        *(a for j, m in enumerate(marks) for a in (m, (idx[j],))),
+        new_axes={"k": 23 if n == 4 else 18},
+        adjust_chunks={idx[j]: 1 for j in axes},
+        concatenate=True,
+        dtype=dtype,
+        meta=np.empty((0,) * (len(batch) + 1), dtype=dtype),
+    )
+    kept = [j for j in range(len(batch)) if j not in axes]
+    tail = ("r0",) if n == 0 else ("r0", "r1")
+    return da.blockwise(  # type: ignore[no-untyped-call,unused-ignore]
+        _Finish(name, axes, n),
+        (*(idx[j] for j in kept), *tail),
+        P,
+        (*idx, "k"),
+        *(a for j in kept for a in (marks[j], (idx[j],))),
+        new_axes=dict(zip(tail, (4,) if n == 0 else (n, n), strict=True)),
+        concatenate=True,
+        dtype=dtype,
+        meta=np.empty((0,) * (len(kept) + len(tail)), dtype=dtype),
+    )
+
+
+def _identities(x: Any) -> Any:
+    """A NumPy batch of ones of ``x``'s dimensions, pose shape and dtype: identity
+    quaternions or matrices where the pose shape is one (zeros otherwise)."""
+    shape = (*(1,) * (x.ndim - 2), *x.shape[-2:]) if x.ndim >= 2 else tuple(x.shape)
+    probe = np.zeros(shape, dtype=x.dtype)
+    if shape[-1:] == (4,) and (x.ndim < 2 or shape[-2] != 4):
+        probe[..., 0] = 1
+    elif len(shape) >= 2 and shape[-1] == shape[-2]:
+        probe[...] = np.eye(shape[-1], dtype=x.dtype)
+    return probe
+
+
+def _mean_weights(weights: Any, batch: tuple[int, ...], axes: tuple[int, ...]) -> Any:
+    """The weights of a mean over a dask batch, broadcast to it as a dask array; NumPy
+    weights checked at once as on the NumPy path, dask weights' dtype and shape."""
+    import dask.array as da
+
+    from .._checks import as_real, raise_where
+
+    lazy_w = is_dask(weights)
+    w = as_real(np.zeros(0, weights.dtype) if lazy_w else weights, "weights")
+    w = weights if lazy_w else w
+    try:
+        fits = np.broadcast_shapes(tuple(w.shape), batch) == batch
+    except ValueError:
+        fits = False
+    if not fits:
+        raise ValueError(
+            f"weights: expected a shape that broadcasts to the batch shape {batch}, "
+            f"got {tuple(w.shape)}"
+        )
+    if lazy_w:
+        return da.broadcast_to(w, batch)  # type: ignore[no-untyped-call,unused-ignore]
+    raise_where(w < 0.0, "weights: expected non-negative weights, got a negative one")
+    full = np.broadcast_to(w, batch)
+    raise_where(full.max(axis=axes) == 0.0, "weights: expected weights that are not all zero")
+    return full
+
+
+class _Stage:
+    """The first stage of :func:`mean`: the packed partial sums of a block."""
+
+    def __init__(self, name: str, axes: tuple[int, ...], weighted: bool, n: int) -> None:
+        self.name, self.axes, self.weighted, self.n = name, axes, weighted, n
+        self.__name__ = f"posekit.{name}-parts"
+
+    def __call__(self, *blocks: Any) -> Any:
+        from .average import mean_parts
+
+        x, w, marks = blocks[0], (blocks[1] if self.weighted else None), blocks[self.n :]
+        located_blocks = [(x, x.ndim - len(marks))]
+        if w is not None:
+            located_blocks.append((w, 0))
+        args = [self.name, x, w, self.axes]
+        return located(mean_parts, args, {}, marks, located_blocks)
+
+
+class _Finish:
+    """The second stage of :func:`mean`: the means of the partial sums of all the blocks
+    along the reduced axes (``blocks[0]``, concatenated), for one output block."""
+
+    def __init__(self, name: str, axes: tuple[int, ...], n: int) -> None:
+        self.name, self.axes, self.n = name, axes, n
+        self.__name__ = f"posekit.{name}-finish"
+
+    def __call__(self, P: Any, *marks: Any) -> Any:
+        from .average import mean_finish
+
+        kept = tuple(m.shape[0] for m in marks)
+        out_batch = (np.broadcast_to(0.0, kept), 0)  # the output's batch, for located
+        return located(mean_finish, [self.name, P, self.axes, self.n], {}, marks, [out_batch])
 
 
 def _batched(a: Any, t: int | None) -> bool:
@@ -209,7 +333,8 @@ def _gufunc(
         names = [f"o{m}_{j}" for j in range(o.ndim - 1)]
         sizes.update(zip(names, o.shape[1:], strict=True))
         sig_out.append("(" + ",".join(names) + ")")
-    marks = _marks(ins, cores)
+    flat = _marks(ins, cores)  # each shaped to broadcast along its batch dimension alone
+    marks = [m[(slice(None),) + (None,) * (len(flat) - 1 - j)] for j, m in enumerate(flat)]
     signature = ",".join(sig_in + ["()"] * len(marks)) + "->" + ",".join(sig_out)
     block = _Block(f, args, kwargs, lazy, cores)
     return da.apply_gufunc(  # type: ignore[no-untyped-call,unused-ignore]
@@ -252,9 +377,9 @@ def _aligned(arrays: list[Any], cores: list[int]) -> list[Any]:
 
 def _marks(arrays: list[Any], cores: list[int]) -> list[Any]:
     """One lazy ``arange`` per batch dimension of the blockwise map (the arrays of
-    :func:`_aligned`), chunked as that dimension and shaped to broadcast along it alone:
-    a block's first entry of each is its offset in the whole batch (for :func:`located`).
-    Tiny: one integer per pose along one dimension."""
+    :func:`_aligned`), 1-D, chunked as that dimension: a block's first entry of each is
+    its offset in the whole batch (for :func:`located`). Tiny: one integer per pose along
+    one dimension."""
     import dask.array as da
 
     batches = [
@@ -266,11 +391,7 @@ def _marks(arrays: list[Any], cores: list[int]) -> list[Any]:
         for j, n in enumerate(b):
             if n > 1:
                 chunks[nb - len(b) + j] = c[j]
-    out = []
-    for j, c in enumerate(chunks):
-        m = da.arange(sum(c), chunks=(c,))  # type: ignore[no-untyped-call,unused-ignore]
-        out.append(m[(slice(None),) + (None,) * (nb - 1 - j)])
-    return out
+    return [da.arange(sum(c), chunks=(c,)) for c in chunks]  # type: ignore[no-untyped-call,unused-ignore]
 
 
 class _Block:

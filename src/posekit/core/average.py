@@ -167,7 +167,9 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     Notes
     -----
     The weights are divided by their largest value first, so scaling all of them by a
-    positive factor (1e308, or a subnormal 5e-324) gives the same mean.
+    positive factor (1e308, or a subnormal 5e-324) gives the same mean. A dask batch
+    (or dask weights) gives a lazy dask array: partial sums per block, then one small
+    eigenproblem per output (:mod:`posekit.core._dask`), equal to NumPy's to rounding.
 
     Examples
     --------
@@ -185,9 +187,14 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     _nonempty(a.shape[:-1], axes, "q", "quaternion")
     w = _weights(weights, a.shape[:-1], axes, a.dtype)
     u = qunit(a)
-    M = np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes)
+    return _markley(np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes))
+
+
+def _markley(M: FloatArray) -> FloatArray:
+    """The unit eigenvector (``s >= 0``) of the largest eigenvalue of each ``M`` (..., 4, 4),
+    refused where that eigenvalue is not simple."""
     vals, vecs = np.linalg.eigh(M)
-    tol = 1e-12 if a.dtype == np.float64 else 1e-5
+    tol = 1e-12 if M.dtype == np.float64 else 1e-5
     raise_where(
         vals[..., 3] - vals[..., 2] <= tol * np.abs(vals[..., 3]),
         "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
@@ -195,6 +202,15 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     )
     m = vecs[..., :, 3]
     return np.where(m[..., :1] < 0.0, -m, m)
+
+
+def _pose(Rm: FloatArray, t: FloatArray) -> FloatArray:
+    """Transforms ``(..., 4, 4)`` from rotations and translations."""
+    out = np.zeros((*Rm.shape[:-2], 4, 4), dtype=Rm.dtype)
+    out[..., :3, :3] = Rm
+    out[..., :3, 3] = t
+    out[..., 3, 3] = 1.0
+    return out
 
 
 def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray:
@@ -222,6 +238,10 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     TypeError
         For weights that are not real numbers.
 
+    Notes
+    -----
+    Dask batches and weights are averaged lazily, as by :func:`qmean`.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -247,12 +267,75 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     # huge translations (a sum could overflow): average 2^-e t, scaled exactly
     e = math.frexp(big)[1] if big > math.sqrt(float(np.finfo(t.dtype).max)) else 0
     t = (w[..., None] * np.ldexp(t, -e)).sum(axis=axes) / w.sum(axis=axes)[..., None]
-    t = np.ldexp(t, e) if e else t
-    out = np.zeros((*Rm.shape[:-2], 4, 4), dtype=Rm.dtype)
-    out[..., :3, :3] = Rm
-    out[..., :3, 3] = t
-    out[..., 3, 3] = 1.0
-    return out
+    return _pose(Rm, np.ldexp(t, e) if e else t)
+
+
+# -- the two stages of a mean over a dask batch (see posekit.core._dask.mean) ----------
+#
+# Each block of the batch gives its partial sums, packed along a last axis (reduced axes
+# kept with length 1): the exponent e and presence of its largest weight (its weights
+# are scaled by 2^-e, as _weights does), the 16 entries of Σ w q qᵀ and, for transforms,
+# the exponent f of its largest translation (scaled by 2^-f when a sum could overflow),
+# Σ w t and Σ w. The finish brings the blocks to their common exponents (powers of two:
+# exact) and sums them, then solves the 4x4 eigenproblems.
+
+
+def mean_parts(name: str, x: FloatArray, w: FloatArray | None, axes: tuple[int, ...]) -> Any:
+    """The packed partial sums of one block ``x`` of poses (``q`` or ``T``), with its
+    block of weights ``w`` (None for equal weights), over the batch ``axes``."""
+    if name == "qmean":
+        u, t = qunit(as_shaped(x, "q", (4,))), None
+    else:
+        a = as_real(x, "T")
+        R = as_rotation_part(a, "T")
+        check_poses(a, "T")
+        u, t = r2q(R, check=False), (a[..., :3, 3] if a.shape[-1] == 4 else None)
+    batch, dtype = u.shape[:-1], u.dtype
+    if w is None:
+        top = np.ones(tuple(1 if k in axes else n for k, n in enumerate(batch)))
+        ws = np.ones(batch, dtype=dtype)
+    else:
+        w = as_real(w, "weights")
+        raise_where(w < 0.0, "weights: expected non-negative weights, got a negative one")
+        top = np.max(w, axis=axes, keepdims=True, initial=0.0)
+    e = np.frexp(top)[1]
+    ws = ws if w is None else np.ldexp(w, -e).astype(dtype, copy=False)
+    M = np.einsum("...,...i,...j->...ij", ws, u, u).sum(axis=axes, keepdims=True)
+    parts = [e.astype(dtype)[..., None], (top > 0.0).astype(dtype)[..., None]]
+    parts.append(M.reshape((*M.shape[:-2], 16)))
+    if t is not None:
+        big = np.max(np.abs(t), axis=(*axes, -1), keepdims=True, initial=0.0)
+        f = np.where(big > math.sqrt(float(np.finfo(dtype).max)), np.frexp(big)[1], 0)
+        parts.append(f.astype(dtype))
+        parts.append((ws[..., None] * np.ldexp(t, -f)).sum(axis=axes, keepdims=True))
+        parts.append(ws.sum(axis=axes, keepdims=True)[..., None])
+    return np.concatenate(parts, axis=-1)
+
+
+def mean_finish(name: str, P: FloatArray, axes: tuple[int, ...], n: int) -> FloatArray:
+    """The means from the packed partial sums ``P`` of all the blocks along ``axes``
+    (:func:`mean_parts`): quaternions (``n`` = 0), rotations (3) or transforms (4)."""
+    has = P[..., 1] > 0.0
+    raise_where(~np.any(has, axis=axes), "weights: expected weights that are not all zero")
+    e = np.where(has, P[..., 0], -np.inf)
+    e = e - np.max(e, axis=axes, keepdims=True)
+    scale = np.where(has, np.ldexp(np.ones_like(P[..., 0]), np.where(has, e, 0).astype(int)), 0.0)
+
+    def total(k: slice) -> FloatArray:
+        return (scale[..., None] * P[..., k]).sum(axis=axes)
+
+    M = total(slice(2, 18))
+    m = _markley(M.reshape((*M.shape[:-1], 4, 4)))
+    if n == 0:
+        return m
+    Rm = q2r(m)
+    if n == 3:
+        return Rm
+    f = P[..., 18:19].astype(int)
+    top = np.max(f, axis=axes, keepdims=True)
+    s = (np.ldexp(scale[..., None] * P[..., 19:22], f - top)).sum(axis=axes)
+    t = np.ldexp(s / total(slice(22, 23)), np.squeeze(top, axis=axes))
+    return _pose(Rm, t)
 
 
 def _x_angdist(xp: Any, A: object, B: object, unit: str = "rad") -> Any:
