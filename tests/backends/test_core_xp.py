@@ -585,13 +585,22 @@ def test_nonfinite_refused_everywhere(xp: Any, f: Any, bad: float) -> None:
 
 
 def test_trexp_overflowing_norm_is_refused(xp: Any) -> None:
+    """|ω|² beyond the float range is rescaled on every library, as on NumPy (a
+    rotation); only |ω| itself beyond it is refused (NaN under jit)."""
+    big = 1e200 if xp.np_dtype == np.float64 else 1e30
+    top = 1.5e308 if xp.np_dtype == np.float64 else 3e38
     w = np.zeros((4, 3))
-    w[1, 0] = 1e200 if xp.np_dtype == np.float64 else 1e30
+    w[1, 0] = big
+    w[2, :2] = top  # |ω| = 1.41 top: beyond the range
     if xp.jit:
-        assert np.isnan(xp.numpy(xp.call(pk.trexp, xp.asarray(w)))[1]).all()
-    elif xp.name == "numpy":  # NumPy rescales: a rotation, no refusal
-        assert pk.isrot(pk.trexp(w)).all()
+        out = xp.numpy(xp.call(pk.trexp, xp.asarray(w)))
+        assert np.isnan(out[2]).all()
+        np.testing.assert_allclose(out[:2], pk.trexp(w[:2]), atol=1e-15)
+        np.testing.assert_allclose(out[3], np.eye(3), atol=0)
     else:
+        got = xp.numpy(pk.trexp(xp.asarray(w[:2])))
+        want = pk.trexp(w[:2].astype(xp.np_dtype))
+        np.testing.assert_allclose(got, want, atol=4 * np.finfo(xp.np_dtype).eps)
         with pytest.raises(ValueError, match=r"x: expected a rotation vector whose norm"):
             pk.trexp(xp.asarray(w))
 

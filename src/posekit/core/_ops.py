@@ -754,18 +754,20 @@ class GenericOps:
         return bool(m >= tiny)
 
     def scale_free(
-        self, c: list[Any], n2: Any, a: Any, k: int, name: str, zero: str
-    ) -> tuple[list[Any], Any]:
+        self, c: list[Any], n2: Any, a: Any, k: int, name: str, zero: str | None
+    ) -> tuple[list[Any], Any, Any]:
         """For a formula that does not depend on the norm of the vector ``c`` (the entries
         of the poses of ``a``, ``k`` trailing dimensions; ``n2 = |c|²``): ``c`` and
         ``n2`` rescaled by ``max |cᵢ|`` where ``n2`` would overflow or is not a normal
-        number (as :func:`scaled` does on NumPy), zero vectors refused with ``zero``,
-        NaN and infinity refused. The scale is cut from the gradient (nothing depends on
-        it). Eagerly one reduction tells that nothing needs doing (:meth:`_in_range`)."""
+        number (as :func:`scaled` does on NumPy), and the scale ``m`` (``c = m c'``; 1
+        where nothing was done), zero vectors refused with ``zero`` (kept with None),
+        NaN and infinity refused. The scale is cut from the gradient (a constant factor:
+        formulas in ``m`` and ``c'`` keep their derivatives). Eagerly one reduction tells
+        that nothing needs doing (:meth:`_in_range`)."""
         xp = self.xp
         tiny = float(xp.finfo(self.dtype).smallest_normal)
         if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
-            return c, n2
+            return c, n2, 1.0
         self.refuse_nonfinite(a, k, name)
         big = self.maximum(
             self.maximum(self.abs(c[0]), self.abs(c[1])),
@@ -778,7 +780,7 @@ class GenericOps:
         n2 = c[0] * c[0]
         for e in c[1:]:
             n2 = n2 + e * e
-        return c, self.refuse_zero(n2, zero)
+        return c, (n2 if zero is None else self.refuse_zero(n2, zero)), f
 
     def finite_out(self, result: Any, trailing: int, inputs: Sequence[tuple[Any, int, str]]) -> Any:
         """:meth:`out` of a ``result`` computed from ``inputs`` read with ``finite=False``

@@ -31,7 +31,9 @@ huge and tiny vectors
     gives a finite rotation, ``angvec2r(θ, ω / θ)`` to rounding (sin θ and cos θ of the
     float θ, reduced exactly; beyond ~1e16 the angle means no more than that float). An ω
     whose norm exceeds the float range (components near 1e308) is a ``ValueError`` naming
-    ``x``.
+    ``x``. The generic path (other array libraries) rescales the same way, by
+    :meth:`~posekit.core._ops.GenericOps.scale_free` from NumPy's threshold, with a
+    ``where`` (no branch on values under ``jax.jit``) and the scale cut from the gradient.
 """
 
 from __future__ import annotations
@@ -135,15 +137,6 @@ def _parts(theta: Any, r: Any, xp: Ops) -> tuple[Any, ...]:
     ts = xp.where(small, 1.0, theta)
     tm = xp.where(small, theta, 0.0)
     return small, ts, xp.where(small, 1.0, r), tm * tm, xp.sin(ts), xp.sin(0.5 * ts)
-
-
-def _parts_sq(n2: Any, xp: Ops) -> tuple[Any, ...]:
-    """:func:`_parts` of ``θ = r = sqrt(n2)``, from the squared norm: two ``where`` in
-    place of five (the Taylor branches need θ² only, and ``sqrt`` never sees 0, so its
-    gradient stays finite at θ = 0)."""
-    small = n2 < _SMALL * _SMALL
-    ts = xp.sqrt(xp.where(small, 1.0, n2))
-    return small, ts, ts, xp.where(small, n2, 0.0), xp.sin(ts), xp.sin(0.5 * ts)
 
 
 def _abc(parts: tuple[Any, ...], m: Any, xp: Ops, twist: bool) -> tuple[Any, ...]:
@@ -252,8 +245,8 @@ def _check_skew(S: FloatArray, name: str) -> None:
 # -- exponential and logarithm -----------------------------------------------------
 
 
-def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps]:
-    """:func:`_tangent` for the arrays of namespace ``xp``."""
+def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps, Any]:
+    """:func:`_tangent` for the arrays of namespace ``xp``, and the array read."""
     shape = tuple(x.shape)  # type: ignore[attr-defined]
     if len(shape) >= 2 and shape[-2:] in ((3, 3), (4, 4)):
         a, ops = generic_in(x, xp, "x", shape[-2:])
@@ -269,30 +262,49 @@ def _x_tangent(xp: Any, x: object) -> tuple[list[Any], GenericOps]:
                 "x: expected an se(3) matrix with bottom row (0, 0, 0, 0)",
             )
             c = [a[..., 0, 3], a[..., 1, 3], a[..., 2, 3], *c]
-        return c, ops
+        return c, ops, a
     if len(shape) >= 1 and shape[-1] in (3, 6):
         a, ops = generic_in(x, xp, "x", shape[-1:])
-        return cols(a, shape[-1]), ops
+        return cols(a, shape[-1]), ops, a
     raise ValueError(
         f"x: expected shape (..., 3), (..., 6), (..., 3, 3) or (..., 4, 4), got shape {shape}"
     )
 
 
+def _x_rotvec(ops: GenericOps, w: list[Any], a: Any, k: int = 1) -> tuple[Any, Any, Any, Any]:
+    """:func:`_rotvec` on the generic path: ``(u, r, m, θ)`` with ``ω = m u`` rescaled
+    where ``|ω|²`` is not a normal number (:meth:`GenericOps.scale_free`; ``a`` the
+    array read, ``k`` trailing dimensions), ``r = |u|`` and ``θ = m r``; r by the double
+    where and θ = 0 at ω = 0, so that gradients stay finite there. Refuses NaN and
+    infinity in ``a``, and ``|ω|`` beyond the float range (``_HUGE``)."""
+    with ops.quiet(over="ignore", under="ignore"):  # rescaled just below
+        n2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
+    # rescaled from NumPy's threshold (scaled's), so that θ is the same float: beyond
+    # 1e16 its last bit decides the rotation
+    hi = 1e280 if ops.xp.finfo(ops.dtype).bits == 64 else 1e30
+    u, n2, m = ops.scale_free(w, ops.where(n2 > hi, math.inf, n2), a, k, "x", None)
+    pos = n2 > 0.0
+    r = ops.sqrt(ops.where(pos, n2, 1.0))
+    with ops.quiet(over="ignore"):  # refused just below
+        theta = ops.where(pos, m * r, 0.0)
+    ops.refuse(theta == math.inf, _HUGE)
+    if type(m) is not float:  # rescaled somewhere (always under tracing)
+        # near the top of the range u becomes a unit vector: r = 1, so that no product of
+        # θ and powers of r overflows (XLA turns a / θ / r into a / (θ r))
+        g = ops.stop(ops.where(theta > 0.25 * float(ops.xp.finfo(ops.dtype).max), r, 1.0))
+        u, r, m = [e / g for e in u], r / g, m * g
+    return u, r, m, theta
+
+
 def _x_trexp(xp: Any, x: object) -> Any:
     shape = tuple(x.shape)  # type: ignore[attr-defined]
-    if shape[-1:] == (3,) and shape[-2:] != (3, 3):  # a rotation vector: one check on |ω|²
+    if shape[-1:] == (3,) and shape[-2:] != (3, 3):  # a rotation vector: read once
         v, ops = generic_in(x, xp, "x", (3,), finite=False)
         c = cols(v, 3)
-        with ops.quiet(over="ignore"):  # refused just below
-            n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
-        n2 = ops.checked_norm2(n2, v, 1, "x", huge=_HUGE)
     else:
-        c, ops = _x_tangent(xp, x)
-        u = c[-3:]
-        n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
-        ops.refuse(n2 == math.inf, _HUGE)
-    u = c[-3:]
-    a, b, *bc = _abc(_parts_sq(n2, ops), 1.0, ops, len(c) == 6)
+        c, ops, v = _x_tangent(xp, x)
+    u, n, m, theta = _x_rotvec(ops, c[-3:], v, v.ndim - len(c[0].shape))
+    a, b, *bc = _abc(_parts(theta, n, ops), m, ops, len(c) == 6)
     r = rodrigues(a, b, *u)
     if not bc:
         return ops.out(ops.assemble(r, 3), 2)
@@ -572,34 +584,34 @@ def _jac(x: object, left: bool, inv: bool) -> FloatArray:
     return out
 
 
-def _x_so3_jac(ops: GenericOps, u: list[Any], left: bool, inv: bool) -> Any:
-    theta = _x_norm(ops, u)
+def _x_so3_jac(ops: GenericOps, w: list[Any], left: bool, inv: bool, x: Any) -> Any:
+    u, r, m, theta = _x_rotvec(ops, w, x)
     if inv:
-        a, b = (-0.5 if left else 0.5), _d(theta, ops)
+        a, b = (-0.5 if left else 0.5) * m, _d(theta, ops, r, m)
     else:
-        b1, b = _abc(_parts(theta, theta, ops), 1.0, ops, True)[2:]
+        b1, b = _abc(_parts(theta, r, ops), m, ops, True)[2:]
         a = b1 if left else -b1
     return ops.assemble(rodrigues(a, b, *u), 3)
 
 
-def _x_norm(ops: GenericOps, u: list[Any]) -> Any:
-    """``|u|`` from its square, with the double where at 0 (a finite gradient there)."""
-    n2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2]
-    pos = n2 > 0.0
-    return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
-
-
-def _x_q_matrix(ops: GenericOps, rho: list[Any], u: list[Any]) -> Any:
-    """:func:`_q_matrix` on the generic path (φ = u, not rescaled)."""
+def _x_q_matrix(ops: GenericOps, rho: list[Any], phi: list[Any], x: Any) -> Any:
+    """:func:`_q_matrix` on the generic path (``x`` the array read)."""
     xp = ops.xp
-    theta = _x_norm(ops, u)
-    small, ts, rs, t2, s, h = _parts(theta, theta, ops)
+    u, r, m, theta = _x_rotvec(ops, phi, x)
+    safe = 1e60 if xp.finfo(ops.dtype).bits == 64 else 1e7  # as _CUBE_SAFE
+    f = ops.stop(ops.where(theta > safe, r, 1.0))
+    u, m, r = [e / f for e in u], m * f, r / f
+    small, ts, rs, t2, s, h = _parts(theta, r, ops)
     hh = 2.0 * h * h
     one_s = (ts - s) / ts
-    c1 = ops.where(small, _series(t2, _C), one_s / ts / rs)
-    c2 = ops.where(small, _series(t2, _C), one_s / (rs * rs))
-    c3 = ops.where(small, _series(t2, _C3), (0.5 - hh / ts / ts) / (rs * rs))
-    c4 = ops.where(small, _series(t2, _C4), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs))
+    ms = ops.where(small, m, 1.0)  # m where its powers are used; no overflow elsewhere
+    m2 = ms * ms
+    c1 = ops.where(small, _series(t2, _C) * m, one_s / ts / rs)
+    c2 = ops.where(small, _series(t2, _C) * m2, one_s / (rs * rs))
+    c3 = ops.where(small, _series(t2, _C3) * m2, (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = ops.where(
+        small, _series(t2, _C4) * (m2 * ms), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs)
+    )
     P, Rh = ops.assemble(skew_entries(*u), 3), ops.assemble(skew_entries(*rho), 3)
     mm = xp.matmul
     PR, RP = mm(P, Rh), mm(Rh, P)
@@ -621,11 +633,11 @@ def _x_jac(xp: Any, x: object, left: bool, inv: bool) -> Any:
     a, ops = generic_in(x, xp, "x", shape[-1:])
     c = cols(a, shape[-1])
     if len(c) == 3:
-        out = _x_so3_jac(ops, c, left, inv)
+        out = _x_so3_jac(ops, c, left, inv, a)
     else:
         rho, phi = (c[:3], c[3:]) if left else ([-e for e in c[:3]], [-e for e in c[3:]])
-        J = _x_so3_jac(ops, phi, True, inv)
-        Q = _x_q_matrix(ops, rho, phi)
+        J = _x_so3_jac(ops, phi, True, inv, a)
+        Q = _x_q_matrix(ops, rho, phi, a)
         upper = -xp.matmul(xp.matmul(J, Q), J) if inv else Q
         zero = xp.zeros(J.shape, dtype=ops.dtype, device=ops.device)
         out = xp.concat([xp.concat([J, upper], axis=-1), xp.concat([zero, J], axis=-1)], axis=-2)

@@ -110,7 +110,7 @@ def _x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, Generi
     c = cols(a, 4)
     with ops.quiet(over="ignore", invalid="ignore"):
         n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
-    c, n2 = ops.scale_free(c, n2, a, 1, name, _ZERO_Q.replace("q:", f"{name}:", 1))
+    c, n2, _ = ops.scale_free(c, n2, a, 1, name, _ZERO_Q.replace("q:", f"{name}:", 1))
     return c, n2, ops
 
 
