@@ -208,3 +208,23 @@ def test_local_cluster_matches_numpy() -> None:
             client.compute(pk.trmean(_chunked(T))).result()
     close(got[0], pk.qmean(d["q"], d["w"]), 4e-16 * 8)
     close(got[1], pk.trmean(d["T"], None, 1), 4e-16 * 8)
+
+
+def test_a_billion_poses_build_a_graph_without_the_batch() -> None:
+    """The static checks run on one pose: building the mean of 10⁹ lazy quaternions (32
+    GB) allocates a few MB; a block of 10⁶ poses is then what a task holds."""
+    import tracemalloc
+
+    q = da.zeros((10**9, 4), chunks=(10**6, 4)) + da.from_array(np.array([1.0, 0.0, 0.0, 0.0]))
+    T = da.broadcast_to(da.from_array(np.eye(4)), (10**9, 4, 4)).rechunk((10**6, 4, 4))
+    tracemalloc.start()
+    try:
+        m, t = pk.qmean(q), pk.trmean(T, q[:, 0])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 50e6
+    assert m.shape == (4,)
+    assert t.shape == (4, 4)
+    one = pk.qmean(q[: 3 * 10**6 + 5])  # four blocks, computed
+    np.testing.assert_array_equal(one.compute(scheduler="sync"), [1.0, 0.0, 0.0, 0.0])

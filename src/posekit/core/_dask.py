@@ -189,9 +189,9 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
     from .average import _axes, _nonempty
 
     name, arg = f.__name__, REDUCTIONS[f.__name__]
-    x = x if is_dask(x) else da.from_array(as_real(x, arg, finite=False))  # type: ignore[no-untyped-call,unused-ignore]
-    f(_identities(x), None, axis)  # the static checks of x and axis, on a batch of ones
     core = 1 if name == "qmean" else 2
+    x = x if is_dask(x) else da.from_array(as_real(x, arg, finite=False))  # type: ignore[no-untyped-call,unused-ignore]
+    f(_identities(x, core), None, axis)  # the static checks of x and axis, on one pose
     batch = tuple(x.shape[: x.ndim - core])
     axes = _axes(axis, len(batch))
     _nonempty(batch, axes, arg, "quaternion" if core == 1 else "pose")
@@ -202,7 +202,6 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
     pairs: list[Any] = [ins[0], (*idx, *(f"t{j}" for j in range(core)))]
     if w is not None:
         pairs += [ins[1], idx]
-    dtype = x.dtype
     n = 0 if core == 1 else x.shape[-1]
     P = da.blockwise(  # type: ignore[no-untyped-call,unused-ignore]
         _Stage(name, axes, w is not None, len(ins)),
@@ -212,10 +211,19 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
         new_axes={"k": 23 if n == 4 else 18},
         adjust_chunks={idx[j]: 1 for j in axes},
         concatenate=True,
-        dtype=dtype,
-        meta=np.empty((0,) * (len(batch) + 1), dtype=dtype),
+        dtype=x.dtype,
+        meta=np.empty((0,) * (len(batch) + 1), dtype=x.dtype),
     )
-    kept = [j for j in range(len(batch)) if j not in axes]
+    return _finished(P, name, axes, n, marks)
+
+
+def _finished(P: Any, name: str, axes: tuple[int, ...], n: int, marks: list[Any]) -> Any:
+    """The second stage of :func:`mean`: one :class:`_Finish` task per output block, on
+    the partial sums ``P`` of its blocks along ``axes`` (concatenated)."""
+    import dask.array as da
+
+    idx = tuple(f"b{j}" for j in range(P.ndim - 1))
+    kept = [j for j in range(len(idx)) if j not in axes]
     tail = ("r0",) if n == 0 else ("r0", "r1")
     return da.blockwise(  # type: ignore[no-untyped-call,unused-ignore]
         _Finish(name, axes, n),
@@ -225,19 +233,22 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
         *(a for j in kept for a in (marks[j], (idx[j],))),
         new_axes=dict(zip(tail, (4,) if n == 0 else (n, n), strict=True)),
         concatenate=True,
-        dtype=dtype,
-        meta=np.empty((0,) * (len(kept) + len(tail)), dtype=dtype),
+        dtype=P.dtype,
+        meta=np.empty((0,) * (len(kept) + len(tail)), dtype=P.dtype),
     )
 
 
-def _identities(x: Any) -> Any:
-    """A NumPy batch of ones of ``x``'s dimensions, pose shape and dtype: identity
-    quaternions or matrices where the pose shape is one (zeros otherwise)."""
-    shape = (*(1,) * (x.ndim - 2), *x.shape[-2:]) if x.ndim >= 2 else tuple(x.shape)
+def _identities(x: Any, core: int) -> Any:
+    """One NumPy pose of ``x``'s dimensions (batch dimensions of length 1), pose shape
+    (``core`` trailing dimensions) and dtype: the identity quaternion or matrix where
+    the pose shape is one (zeros otherwise, for the shape check to refuse)."""
+    shape = tuple(x.shape)
+    if len(shape) >= core:
+        shape = (*(1,) * (len(shape) - core), *shape[len(shape) - core :])
     probe = np.zeros(shape, dtype=x.dtype)
-    if shape[-1:] == (4,) and (x.ndim < 2 or shape[-2] != 4):
+    if core == 1 and shape[-1:] == (4,):
         probe[..., 0] = 1
-    elif len(shape) >= 2 and shape[-1] == shape[-2]:
+    elif core == 2 and len(shape) >= 2 and shape[-1] == shape[-2]:
         probe[...] = np.eye(shape[-1], dtype=x.dtype)
     return probe
 
