@@ -80,6 +80,15 @@ def test_equals_numpy_to_rounding_and_stays_lazy(
     close(value, want, 4e-16 * 8)
 
 
+def test_numpy_poses_with_dask_weights() -> None:
+    d = _data(6)
+    got = pk.trmean(d["T"], _chunked(d["w"]), 1)
+    assert isinstance(got, da.Array)
+    assert got.chunks[0] == da.zeros(SHAPE, chunks=CHUNKS).chunks[0]  # the weights' chunks
+    close(got.compute(), pk.trmean(d["T"], d["w"], 1), 4e-16 * 8)
+    close(pk.qmean(d["q"], _chunked(d["w"])).compute(), pk.qmean(d["q"], d["w"]), 4e-16 * 8)
+
+
 def test_float32_stays_float32() -> None:
     d = _data(2)
     for f, name in ((pk.qmean, "q"), (pk.trmean, "T")):

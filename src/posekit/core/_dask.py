@@ -190,7 +190,7 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
 
     name, arg = f.__name__, REDUCTIONS[f.__name__]
     core = 1 if name == "qmean" else 2
-    x = x if is_dask(x) else da.from_array(as_real(x, arg, finite=False))  # type: ignore[no-untyped-call,unused-ignore]
+    x = x if is_dask(x) else as_real(x, arg, finite=False)  # NumPy: split as the weights
     f(_identities(x, core), None, axis)  # the static checks of x and axis, on one pose
     batch = tuple(x.shape[: x.ndim - core])
     axes = _axes(axis, len(batch))

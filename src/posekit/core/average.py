@@ -178,7 +178,7 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     >>> bool(np.allclose(pk.qmean(q), [1, 0, 0, 0], atol=1e-15))
     True
     """
-    if type(q) is not np.ndarray and (xp := other(q, weights)) is not None:
+    if (type(q) is not np.ndarray or weights is not None) and (xp := other(q, weights)) is not None:
         if xp is LAZY:
             return lazy(qmean, q, weights, axis)
         return _x_qmean(xp, q, weights, axis)
@@ -249,7 +249,7 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     >>> bool(np.allclose(pk.trmean(T), pk.transl(1, 0, 0) @ pk.trotx(0.2), atol=1e-15))
     True
     """
-    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+    if (type(T) is not np.ndarray or weights is not None) and (xp := other(T, weights)) is not None:
         if xp is LAZY:
             return lazy(trmean, T, weights, axis)
         return _x_trmean(xp, T, weights, axis)
