@@ -218,12 +218,10 @@ def test_broadcasting_with_numpy_and_single_poses() -> None:
 
 def test_value_checks_raise_at_compute_time_naming_the_argument() -> None:
     bad = X["R"].copy()
-    bad[70] *= 2.0  # in the second chunk, index 6 there
+    bad[70] *= 2.0  # in the second chunk, index 6 there: the message names 70
     out = pk.r2q(lazy(bad))  # nothing raised yet
     with pytest.raises(
-        ValueError,
-        match=r"^R: expected a rotation matrix.*\(at batch index \(6,\)\) "
-        r"\[batch index within its dask chunk\]",
+        ValueError, match=r"^R: expected a rotation matrix.*\(at batch index \(70,\)\)$"
     ):
         out.compute(scheduler="sync")
     q = X["q"].copy()
@@ -253,10 +251,6 @@ def test_static_checks_raise_at_once() -> None:
 
 
 def test_refusals() -> None:
-    with pytest.raises(TypeError, match=r"q: qmean reduces .*pk\.qmean\(q\.compute\(\)\)"):
-        pk.qmean(lazy(X["q"]))
-    with pytest.raises(TypeError, match=r"T: trmean reduces over the whole batch"):
-        pk.trmean(lazy(X["T"]), np.ones(N))
     with pytest.raises(TypeError, match=r"R: this function does not take a dask array"):
         pk.SO3(lazy(X["R"]))
     xps = pytest.importorskip("array_api_strict")

@@ -364,3 +364,24 @@ def check_seq(seq: object) -> str:
     if not isinstance(seq, str):
         raise ValueError(f"seq: expected a string such as 'ZYX' or 'xyz', got {seq!r}")
     return seq
+
+
+def check_nonempty(shape: tuple[int, ...], axes: tuple[int, ...], name: str, what: str) -> None:
+    """Raise ``ValueError`` if the batch ``shape`` is empty along ``axes`` (nothing to
+    average), naming ``name`` and the kind of pose ``what``."""
+    if any(shape[k] == 0 for k in axes):
+        raise ValueError(
+            f"{name}: expected at least one {what} to average, got an empty batch of shape {shape}"
+        )
+
+
+def batch_axes(axis: object, ndim: int) -> tuple[int, ...]:
+    """The batch axes an average runs over: all ``ndim`` of them for ``axis=None``,
+    else ``(axis,)`` normalised; ``TypeError``/``ValueError`` naming ``axis`` otherwise."""
+    if axis is None:
+        return tuple(range(ndim))
+    if not isinstance(axis, (int, np.integer)) or isinstance(axis, bool):
+        raise TypeError(f"axis: expected an int or None, got {axis!r}")
+    if not -ndim <= axis < ndim:
+        raise ValueError(f"axis: expected a batch axis in [{-ndim}, {ndim}), got {axis}")
+    return (int(axis) % ndim,)

@@ -26,6 +26,8 @@ from .._checks import (
     as_real,
     as_rotation_part,
     as_shaped,
+    batch_axes,
+    check_nonempty,
     fast_float,
     raise_where,
     unit_factor,
@@ -73,23 +75,6 @@ def _weights(
     return np.ldexp(w, -e).astype(dtype, copy=False)
 
 
-def _nonempty(shape: tuple[int, ...], axes: tuple[int, ...], name: str, what: str) -> None:
-    if any(shape[k] == 0 for k in axes):
-        raise ValueError(
-            f"{name}: expected at least one {what} to average, got an empty batch of shape {shape}"
-        )
-
-
-def _axes(axis: object, ndim: int) -> tuple[int, ...]:
-    if axis is None:
-        return tuple(range(ndim))
-    if not isinstance(axis, (int, np.integer)) or isinstance(axis, bool):
-        raise TypeError(f"axis: expected an int or None, got {axis!r}")
-    if not -ndim <= axis < ndim:
-        raise ValueError(f"axis: expected a batch axis in [{-ndim}, {ndim}), got {axis}")
-    return (int(axis) % ndim,)
-
-
 def _x_weights(ops: GenericOps, weights: object, shape: tuple[int, ...], axes: Any) -> Any:
     xp = ops.xp
     if weights is None:
@@ -107,8 +92,8 @@ def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple
     """The chordal mean of the unit quaternions ``u`` (..., 4) on the generic path, with
     the weights and the axes it reduced."""
     xp = ops.xp
-    axes = _axes(axis, u.ndim - 1)
-    _nonempty(tuple(u.shape[:-1]), axes, "q", "quaternion")
+    axes = batch_axes(axis, u.ndim - 1)
+    check_nonempty(tuple(u.shape[:-1]), axes, "q", "quaternion")
     w = _x_weights(ops, weights, tuple(u.shape[:-1]), axes)
     ops.reduce(tuple(u.shape[:-1]), axes)
     M = xp.sum(w[..., None, None] * u[..., :, None] * u[..., None, :], axis=axes)
@@ -171,7 +156,9 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     Notes
     -----
     The weights are divided by their largest value first, so scaling all of them by a
-    positive factor (1e308, or a subnormal 5e-324) gives the same mean.
+    positive factor (1e308, or a subnormal 5e-324) gives the same mean. A dask batch
+    (or dask weights) gives a lazy dask array: partial sums per block, then one small
+    eigenproblem per output (:mod:`posekit.core._dask`), equal to NumPy's to rounding.
 
     Examples
     --------
@@ -180,18 +167,23 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     >>> bool(np.allclose(pk.qmean(q), [1, 0, 0, 0], atol=1e-15))
     True
     """
-    if type(q) is not np.ndarray and (xp := other(q, weights)) is not None:
+    if (type(q) is not np.ndarray or weights is not None) and (xp := other(q, weights)) is not None:
         if xp is LAZY:
             return lazy(qmean, q, weights, axis)
         return _x_qmean(xp, q, weights, axis)
     a = as_shaped(q, "q", (4,))
-    axes = _axes(axis, a.ndim - 1)
-    _nonempty(a.shape[:-1], axes, "q", "quaternion")
+    axes = batch_axes(axis, a.ndim - 1)
+    check_nonempty(a.shape[:-1], axes, "q", "quaternion")
     w = _weights(weights, a.shape[:-1], axes, a.dtype)
     u = qunit(a)
-    M = np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes)
+    return _markley(np.einsum("...,...i,...j->...ij", w, u, u).sum(axis=axes))
+
+
+def _markley(M: FloatArray) -> FloatArray:
+    """The unit eigenvector (``s >= 0``) of the largest eigenvalue of each ``M`` (..., 4, 4),
+    refused where that eigenvalue is not simple."""
     vals, vecs = np.linalg.eigh(M)
-    tol = 1e-12 if a.dtype == np.float64 else 1e-5
+    tol = 1e-12 if M.dtype == np.float64 else 1e-5
     raise_where(
         vals[..., 3] - vals[..., 2] <= tol * np.abs(vals[..., 3]),
         "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
@@ -199,6 +191,15 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     )
     m = vecs[..., :, 3]
     return np.where(m[..., :1] < 0.0, -m, m)
+
+
+def _pose(Rm: FloatArray, t: FloatArray) -> FloatArray:
+    """Transforms ``(..., 4, 4)`` from rotations and translations."""
+    out = np.zeros((*Rm.shape[:-2], 4, 4), dtype=Rm.dtype)
+    out[..., :3, :3] = Rm
+    out[..., :3, 3] = t
+    out[..., 3, 3] = 1.0
+    return out
 
 
 def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray:
@@ -226,6 +227,10 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     TypeError
         For weights that are not real numbers.
 
+    Notes
+    -----
+    Dask batches and weights are averaged lazily, as by :func:`qmean`.
+
     Examples
     --------
     >>> import numpy as np, posekit as pk
@@ -233,13 +238,13 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     >>> bool(np.allclose(pk.trmean(T), pk.transl(1, 0, 0) @ pk.trotx(0.2), atol=1e-15))
     True
     """
-    if type(T) is not np.ndarray and (xp := other(T, weights)) is not None:
+    if (type(T) is not np.ndarray or weights is not None) and (xp := other(T, weights)) is not None:
         if xp is LAZY:
             return lazy(trmean, T, weights, axis)
         return _x_trmean(xp, T, weights, axis)
     R = as_rotation_part(T, "T")
-    axes = _axes(axis, R.ndim - 2)
-    _nonempty(R.shape[:-2], axes, "T", "pose")
+    axes = batch_axes(axis, R.ndim - 2)
+    check_nonempty(R.shape[:-2], axes, "T", "pose")
     w = _weights(weights, R.shape[:-2], axes, R.dtype)
     a = as_real(T, "T")
     check_poses(a, "T")
@@ -251,12 +256,75 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
     # huge translations (a sum could overflow): average 2^-e t, scaled exactly
     e = math.frexp(big)[1] if big > math.sqrt(float(np.finfo(t.dtype).max)) else 0
     t = (w[..., None] * np.ldexp(t, -e)).sum(axis=axes) / w.sum(axis=axes)[..., None]
-    t = np.ldexp(t, e) if e else t
-    out = np.zeros((*Rm.shape[:-2], 4, 4), dtype=Rm.dtype)
-    out[..., :3, :3] = Rm
-    out[..., :3, 3] = t
-    out[..., 3, 3] = 1.0
-    return out
+    return _pose(Rm, np.ldexp(t, e) if e else t)
+
+
+# -- the two stages of a mean over a dask batch (see posekit.core._dask.mean) ----------
+#
+# Each block of the batch gives its partial sums, packed along a last axis (reduced axes
+# kept with length 1): the exponent e and presence of its largest weight (its weights
+# are scaled by 2^-e, as _weights does), the 16 entries of Σ w q qᵀ and, for transforms,
+# the exponent f of its largest translation (scaled by 2^-f when a sum could overflow),
+# Σ w t and Σ w. The finish brings the blocks to their common exponents (powers of two:
+# exact) and sums them, then solves the 4x4 eigenproblems.
+
+
+def mean_parts(name: str, x: FloatArray, w: FloatArray | None, axes: tuple[int, ...]) -> Any:
+    """The packed partial sums of one block ``x`` of poses (``q`` or ``T``), with its
+    block of weights ``w`` (None for equal weights), over the batch ``axes``."""
+    if name == "qmean":
+        u, t = qunit(as_shaped(x, "q", (4,))), None
+    else:
+        a = as_real(x, "T")
+        R = as_rotation_part(a, "T")
+        check_poses(a, "T")
+        u, t = r2q(R, check=False), (a[..., :3, 3] if a.shape[-1] == 4 else None)
+    batch, dtype = u.shape[:-1], u.dtype
+    if w is None:
+        top = np.ones(tuple(1 if k in axes else n for k, n in enumerate(batch)))
+        ws = np.ones(batch, dtype=dtype)
+    else:
+        w = as_real(w, "weights")
+        raise_where(w < 0.0, "weights: expected non-negative weights, got a negative one")
+        top = np.max(w, axis=axes, keepdims=True, initial=0.0)
+    e = np.frexp(top)[1]
+    ws = ws if w is None else np.ldexp(w, -e).astype(dtype, copy=False)
+    M = np.einsum("...,...i,...j->...ij", ws, u, u).sum(axis=axes, keepdims=True)
+    parts = [e.astype(dtype)[..., None], (top > 0.0).astype(dtype)[..., None]]
+    parts.append(M.reshape((*M.shape[:-2], 16)))
+    if t is not None:
+        big = np.max(np.abs(t), axis=(*axes, -1), keepdims=True, initial=0.0)
+        f = np.where(big > math.sqrt(float(np.finfo(dtype).max)), np.frexp(big)[1], 0)
+        parts.append(f.astype(dtype))
+        parts.append((ws[..., None] * np.ldexp(t, -f)).sum(axis=axes, keepdims=True))
+        parts.append(ws.sum(axis=axes, keepdims=True)[..., None])
+    return np.concatenate(parts, axis=-1)
+
+
+def mean_finish(name: str, P: FloatArray, axes: tuple[int, ...], n: int) -> FloatArray:
+    """The means from the packed partial sums ``P`` of all the blocks along ``axes``
+    (:func:`mean_parts`): quaternions (``n`` = 0), rotations (3) or transforms (4)."""
+    has = P[..., 1] > 0.0
+    raise_where(~np.any(has, axis=axes), "weights: expected weights that are not all zero")
+    e = np.where(has, P[..., 0], -np.inf)
+    e = e - np.max(e, axis=axes, keepdims=True)
+    scale = np.where(has, np.ldexp(np.ones_like(P[..., 0]), np.where(has, e, 0).astype(int)), 0.0)
+
+    def total(k: slice) -> FloatArray:
+        return (scale[..., None] * P[..., k]).sum(axis=axes)
+
+    M = total(slice(2, 18))
+    m = _markley(M.reshape((*M.shape[:-1], 4, 4)))
+    if n == 0:
+        return m
+    Rm = q2r(m)
+    if n == 3:
+        return Rm
+    f = P[..., 18:19].astype(int)
+    top = np.max(f, axis=axes, keepdims=True)
+    s = (np.ldexp(scale[..., None] * P[..., 19:22], f - top)).sum(axis=axes)
+    t = np.ldexp(s / total(slice(22, 23)), np.squeeze(top, axis=axes))
+    return _pose(Rm, t)
 
 
 def _x_angdist(xp: Any, A: object, B: object, unit: str = "rad") -> Any:
