@@ -24,7 +24,9 @@ def test_the_page_has_its_blocks() -> None:
 # torch.compile: Dynamo's note on array-api-compat's caches, inductor's own deprecations
 @pytest.mark.filterwarnings("ignore:Dynamo detected a call to a `functools.lru_cache`")
 @pytest.mark.filterwarnings("ignore::DeprecationWarning:torch")
-@pytest.mark.parametrize("block", BLOCKS, ids=["torch", "torch-compile", "jax", "dask", "dask-mean"])
+@pytest.mark.parametrize(
+    "block", BLOCKS, ids=["torch", "torch-compile", "jax", "dask", "dask-mean"]
+)
 def test_block_runs(block: str) -> None:
     pytest.importorskip(block.split("\n", 1)[0].split()[1].split(".")[0])
     pytest.importorskip("array_api_compat")
