@@ -238,6 +238,9 @@ def test_homtrans(rng, monkeypatch, dtype) -> None:
     p = (rng.normal(size=(2, N // 2, 3)) * 10.0).astype(dtype)
     assert_ulps(*both(monkeypatch, pk.homtrans, T, p), 4 * 10)
     assert_ulps(*both(monkeypatch, pk.homtrans, T[..., :3, :3], p), 4 * 10)
+    # one transform, a batch of points: broadcast to the kernel, not copied
+    assert_ulps(*both(monkeypatch, pk.homtrans, T[0, 0], p), 4 * 10)
+    assert_ulps(*both(monkeypatch, pk.homtrans, T[0, 0, :3, :3], p), 4 * 10)
 
 
 def test_new_kernels_are_taken(rng, monkeypatch) -> None:
@@ -255,7 +258,8 @@ def test_new_kernels_are_taken(rng, monkeypatch) -> None:
     assert _kernels.trlog(T, True, True, None) is not None
     assert _kernels.trlog(T, 1, True, None) is None
     assert _kernels.homtrans(T, w) is not None
-    assert _kernels.homtrans(T[0], w) is None  # one transform: NumPy's matrix product
+    assert _kernels.homtrans(T[0], w) is not None  # one transform, broadcast
+    assert _kernels.homtrans(T[0], w[0]) is None  # one point: the single-pose path
 
 
 def test_kernels_are_used_and_fall_back(rng, monkeypatch) -> None:

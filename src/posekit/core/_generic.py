@@ -304,6 +304,24 @@ class GenericOps:
         if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
             return c, n2, 1.0
         self.refuse_nonfinite(a, k, name)
+        if type(n2).__module__.partition(".")[0] in ("jax", "jaxlib") and n2.ndim:
+            # under jax.jit the rescaling runs only for a batch that needs it (lax.cond
+            # on one reduction; under vmap both branches, as where would)
+            lax = sys.modules["jax"].lax
+            ok = self.xp.all((n2 >= tiny) & (n2 < math.inf))
+            c, n2, f = lax.cond(
+                ok,
+                lambda c, n2: (c, n2, self.xp.ones_like(n2)),
+                lambda c, n2: self._rescaled(c, n2, tiny),
+                c,
+                n2,
+            )
+        else:
+            c, n2, f = self._rescaled(c, n2, tiny)
+        return c, (n2 if zero is None else self.refuse_zero(n2, zero)), f
+
+    def _rescaled(self, c: list[Any], n2: Any, tiny: float) -> tuple[list[Any], Any, Any]:
+        """:meth:`scale_free`'s arithmetic: ``c / m``, its squared norm, and ``m``."""
         big = self.maximum(
             self.maximum(self.abs(c[0]), self.abs(c[1])),
             self.maximum(self.abs(c[2]), self.abs(c[-1])),
@@ -317,7 +335,7 @@ class GenericOps:
         n2 = c[0] * c[0]
         for e in c[1:]:
             n2 = n2 + e * e
-        return c, (n2 if zero is None else self.refuse_zero(n2, zero)), f
+        return c, n2, f
 
     def finite_out(self, result: Any, trailing: int, inputs: Sequence[tuple[Any, int, str]]) -> Any:
         """:meth:`out` of a ``result`` computed from ``inputs`` read with ``finite=False``

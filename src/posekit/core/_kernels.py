@@ -288,9 +288,14 @@ def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
 
 def homtrans(T: object, points: object) -> Any:
     """:func:`~posekit.homtrans` of N transforms (or rotations) and N points of one dtype by
-    the kernel, or None."""
-    if type(T) is not np.ndarray or T.ndim < 3 or T.shape[-2:] not in ((4, 4), (3, 3)):
+    the kernel, or None. One transform and N points: the transform is broadcast (a view,
+    nothing copied)."""
+    if type(T) is not np.ndarray or T.ndim < 2 or T.shape[-2:] not in ((4, 4), (3, 3)):
         return None
+    if T.ndim == 2:
+        if type(points) is not np.ndarray or points.ndim < 2 or points.shape[-1] != 3:
+            return None
+        T = np.broadcast_to(T, (*points.shape[:-1], *T.shape))
     ab = _pair(T, points, T.shape[-2:], (3,))
     if ab is None:
         return None
