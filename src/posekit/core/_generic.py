@@ -304,7 +304,7 @@ class GenericOps:
         if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
             return c, n2, 1.0
         self.refuse_nonfinite(a, k, name)
-        if type(n2).__module__.partition(".")[0] in ("jax", "jaxlib") and n2.ndim:
+        if (self.traced or tracing(n2)) and library(n2) == "jax":
             # under jax.jit the rescaling runs only for a batch that needs it (lax.cond
             # on one reduction; under vmap both branches, as where would)
             lax = sys.modules["jax"].lax
