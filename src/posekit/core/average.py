@@ -158,7 +158,7 @@ def qmean(q: object, weights: object = None, axis: object = None) -> FloatArray:
     The weights are divided by their largest value first, so scaling all of them by a
     positive factor (1e308, or a subnormal 5e-324) gives the same mean. A dask batch
     (or dask weights) gives a lazy dask array: partial sums per block, then one small
-    eigenproblem per output (:mod:`posekit.core._dask`), equal to NumPy's to rounding.
+    eigenproblem per output, equal to NumPy's to rounding.
 
     Examples
     --------
