@@ -259,26 +259,15 @@ def test_refusals() -> None:
     assert pk.isrot(da.zeros((4, 3), chunks=2)) is False  # as on NumPy: a plain False
 
 
-def test_local_cluster_matches_numpy() -> None:
-    distributed = pytest.importorskip("distributed")
-    with (
-        distributed.LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=False,
-            protocol="tcp",
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        distributed.Client(cluster) as client,
-    ):
-        R, q = X["R"], X["q"]
-        futures = client.compute(
-            [pk.r2q(lazy(R)), pk.q2r(lazy(q)), pk.tr2rpy(lazy(R)), pk.trexp(lazy(X["v6"]))]
-        )
-        got = client.gather(futures)
-        with pytest.raises(ValueError, match=r"^R: expected a rotation matrix"):
-            client.compute(pk.r2q(lazy(2.0 * R))).result()
+def test_local_cluster_matches_numpy(local_client: Any) -> None:
+    client = local_client
+    R, q = X["R"], X["q"]
+    futures = client.compute(
+        [pk.r2q(lazy(R)), pk.q2r(lazy(q)), pk.tr2rpy(lazy(R)), pk.trexp(lazy(X["v6"]))]
+    )
+    got = client.gather(futures)
+    with pytest.raises(ValueError, match=r"^R: expected a rotation matrix"):
+        client.compute(pk.r2q(lazy(2.0 * R))).result()
     same(got[0], pk.r2q(R))
     same(got[1], pk.q2r(q))
     same(got[2], pk.tr2rpy(R))

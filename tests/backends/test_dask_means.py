@@ -188,33 +188,22 @@ def test_a_tie_is_refused_as_on_numpy() -> None:
     assert got.startswith("q: the mean is not unique")
 
 
-def test_local_cluster_matches_numpy() -> None:
-    distributed = pytest.importorskip("distributed")
+def test_local_cluster_matches_numpy(local_client: Any) -> None:
     d = _data(5)
-    with (
-        distributed.LocalCluster(
-            n_workers=1,
-            threads_per_worker=1,
-            processes=False,
-            protocol="tcp",
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        distributed.Client(cluster) as client,
+    client = local_client
+    futures = client.compute(
+        [
+            pk.qmean(_chunked(d["q"]), _chunked(d["w"])),
+            pk.trmean(_chunked(d["T"]), None, 1),
+        ]
+    )
+    got = client.gather(futures)
+    T = d["T"].copy()
+    T[4, 9, 0, 0] = 9.0
+    with pytest.raises(
+        ValueError, match=r"^T: expected a rigid transform.*\(at batch index \(4, 9\)\)$"
     ):
-        futures = client.compute(
-            [
-                pk.qmean(_chunked(d["q"]), _chunked(d["w"])),
-                pk.trmean(_chunked(d["T"]), None, 1),
-            ]
-        )
-        got = client.gather(futures)
-        T = d["T"].copy()
-        T[4, 9, 0, 0] = 9.0
-        with pytest.raises(
-            ValueError, match=r"^T: expected a rigid transform.*\(at batch index \(4, 9\)\)$"
-        ):
-            client.compute(pk.trmean(_chunked(T))).result()
+        client.compute(pk.trmean(_chunked(T))).result()
     close(got[0], pk.qmean(d["q"], d["w"]), 4e-16 * 8)
     close(got[1], pk.trmean(d["T"], None, 1), 4e-16 * 8)
 

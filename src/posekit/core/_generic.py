@@ -171,10 +171,10 @@ class GenericOps:
     def stop(x: Any) -> Any:
         """``x`` cut from automatic differentiation (``detach`` on PyTorch,
         ``lax.stop_gradient`` on JAX; unchanged on libraries without autodiff)."""
-        lib = type(x).__module__.partition(".")[0]
+        lib = library(x)
         if lib == "torch":
             return x.detach()
-        if lib in ("jax", "jaxlib"):  # a JAX array: jax is imported
+        if lib == "jax":  # a JAX array: jax is imported
             return sys.modules["jax"].lax.stop_gradient(x)
         return x
 
@@ -182,7 +182,7 @@ class GenericOps:
     def keep(x: Any) -> Any:
         """``x``, computed once: under ``jax.jit`` an optimisation barrier, so that XLA
         does not compute ``x`` again inside every fused consumer (``x`` elsewhere)."""
-        if type(x).__module__.partition(".")[0] in ("jax", "jaxlib"):
+        if library(x) == "jax":
             return sys.modules["jax"].lax.optimization_barrier(x)
         return x
 

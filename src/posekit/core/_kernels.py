@@ -84,8 +84,10 @@ def _flat(x: object, trailing: tuple[int, ...]) -> Any:
     return x.reshape(n, *trailing) if wanted(n) else None
 
 
-def r2q(R: object, check: object, atol: object) -> Any:
-    """:func:`~posekit.r2q` of a batch by the kernel, or None (then the NumPy path runs)."""
+def _rotations(R: object, check: object, atol: object) -> Any:
+    """A batch of rotations or transforms for a kernel that reads rotations: ``R`` flat as
+    ``(N, 3, 3)`` or ``(N, 4, 4)`` and the tolerance of the check, or None (a form, an
+    option or a value the NumPy path handles, or raises for)."""
     a = _flat(R, (3, 3))
     if a is None:
         a = _flat(R, (4, 4))
@@ -94,9 +96,17 @@ def r2q(R: object, check: object, atol: object) -> Any:
     from .._checks.poses import default_atol
 
     try:
-        tol = default_atol(a, atol)
+        return a, default_atol(a, atol)
     except (TypeError, ValueError):
         return None
+
+
+def r2q(R: object, check: object, atol: object) -> Any:
+    """:func:`~posekit.r2q` of a batch by the kernel, or None (then the NumPy path runs)."""
+    at = _rotations(R, check, atol)
+    if at is None:
+        return None
+    a, tol = at
     out = np.empty((len(a), 4), a.dtype)
     if run("r2q", len(a), a, out, tol, check):
         return None
@@ -191,17 +201,15 @@ def euler_angles(
     as ``(..., 3)``, or None; ``checks`` is ``(check, atol)``; ``flip`` (ZYZ only) gives
     the other solution (:func:`~posekit.core.euler.zyz_flip`)."""
     check, atol = checks
-    a = _flat(R, (3, 3))
-    if a is None:
-        a = _flat(R, (4, 4))
-    if a is None or a.dtype != DTYPES[0] or type(check) is not bool or type(flip) is not bool:
+    at = _rotations(R, check, atol)
+    if at is None or at[0].dtype != DTYPES[0] or type(flip) is not bool:
         return None
+    a, tol = at
     from .._checks import unit_factor
-    from .._checks.poses import default_atol
     from .euler import lock_tol
 
     try:
-        tol, g = default_atol(a, atol), 1.0 / unit_factor(unit)
+        g = 1.0 / unit_factor(unit)
     except (TypeError, ValueError):
         return None
     out = np.empty((len(a), 3), a.dtype)
@@ -267,16 +275,14 @@ def angvec(theta: object, v: object, unit: object, hom: bool) -> Any:
 
 def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
     """:func:`~posekit.tr2angvec` of a batch by the kernel, ``(θ, n)``, or None."""
-    a = _flat(R, (3, 3))
-    if a is None:
-        a = _flat(R, (4, 4))
-    if a is None or type(check) is not bool:
+    at = _rotations(R, check, atol)
+    if at is None:
         return None
+    a, tol = at
     from .._checks import unit_factor
-    from .._checks.poses import default_atol
 
     try:
-        tol, f = default_atol(a, atol), unit_factor(unit)
+        f = unit_factor(unit)
     except (TypeError, ValueError):
         return None
     theta, axis = np.empty(len(a), a.dtype), np.empty((len(a), 3), a.dtype)
@@ -325,17 +331,10 @@ def trlog(T: object, twist: object, check: object, atol: object) -> Any:
     """:func:`~posekit.trlog` of a batch by the kernel, or None."""
     if type(T) is not np.ndarray or T.ndim < 3:
         return None  # one matrix: the single-pose path pays this test only
-    a = _flat(T, (3, 3))
-    if a is None:
-        a = _flat(T, (4, 4))
-    if a is None or type(check) is not bool or type(twist) is not bool:
+    at = _rotations(T, check, atol)
+    if at is None or type(twist) is not bool:
         return None
-    from .._checks.poses import default_atol
-
-    try:
-        tol = default_atol(a, atol)
-    except (TypeError, ValueError):
-        return None
+    a, tol = at
     n = a.shape[-1]
     shape = ((3,) if n == 3 else (6,)) if twist else (n, n)
     out = np.empty((len(a), *shape), a.dtype)
