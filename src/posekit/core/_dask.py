@@ -186,6 +186,7 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
     import dask.array as da
 
     from .._checks import as_real, batch_axes, check_nonempty
+    from .average import parts_length
 
     name, arg = f.__name__, REDUCTIONS[f.__name__]
     core = 1 if name == "qmean" else 2
@@ -207,7 +208,7 @@ def mean(f: Callable[..., Any], x: Any, weights: Any = None, axis: Any = None) -
         (*idx, "k"),
         *pairs,
         *(a for j, m in enumerate(marks) for a in (m, (idx[j],))),
-        new_axes={"k": 23 if n == 4 else 18},
+        new_axes={"k": parts_length(n)},
         adjust_chunks={idx[j]: 1 for j in axes},
         concatenate=True,
         dtype=x.dtype,
@@ -260,8 +261,11 @@ def _mean_weights(weights: Any, batch: tuple[int, ...], axes: tuple[int, ...]) -
     from .._checks import as_real, raise_where
 
     lazy_w = is_dask(weights)
-    w = as_real(np.zeros(0, weights.dtype) if lazy_w else weights, "weights")
-    w = weights if lazy_w else w
+    if lazy_w:
+        as_real(np.zeros(0, weights.dtype), "weights")  # the NumPy path's dtype check
+        w = weights
+    else:
+        w = as_real(weights, "weights")
     try:
         fits = np.broadcast_shapes(tuple(w.shape), batch) == batch
     except ValueError:

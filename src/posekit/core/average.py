@@ -269,6 +269,13 @@ def trmean(T: object, weights: object = None, axis: object = None) -> FloatArray
 # exact) and sums them, then solves the 4x4 eigenproblems.
 
 
+def parts_length(n: int) -> int:
+    """The length of :func:`mean_parts`' packing for poses of ``n`` x ``n`` matrices (0 for
+    quaternions): the weights' exponent, whether any weight is positive, the 16 sums of
+    Markley's matrix; for transforms also the translations' exponent, ``Σ w t``, ``Σ w``."""
+    return 2 + 16 + (5 if n == 4 else 0)
+
+
 def mean_parts(name: str, x: FloatArray, w: FloatArray | None, axes: tuple[int, ...]) -> Any:
     """The packed partial sums of one block ``x`` of poses (``q`` or ``T``), with its
     block of weights ``w`` (None for equal weights), over the batch ``axes``."""
