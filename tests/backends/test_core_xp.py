@@ -318,14 +318,19 @@ def test_nonfinite_and_shapes(xp: Any) -> None:
         xp.call(pk.trexp, xp.asarray(_quats()))
 
 
-def test_zero_quaternion(xp: Any) -> None:
+@pytest.mark.parametrize("f", [pk.qunit, pk.q2r, pk.q2tr])
+def test_zero_quaternion(xp: Any, f: Any) -> None:
+    """Under jit NaN in every output entry of that pose only (q2r: by the arithmetic
+    alone, 2 / |q|² in every entry; q2tr: by the refusal mask)."""
     q = _quats()
     q[3] = 0.0
     if xp.jit:
-        assert np.isnan(xp.numpy(xp.call(pk.qunit, xp.asarray(q)))[3]).all()
+        out = xp.numpy(xp.call(f, xp.asarray(q)))
+        assert np.isnan(out[3]).all()
+        assert np.isfinite(np.delete(out, 3, axis=0)).all()
     else:
         with pytest.raises(ValueError, match=r"q: expected a non-zero quaternion.*\(3,\)"):
-            pk.qunit(xp.asarray(q))
+            f(xp.asarray(q))
 
 
 def test_mixing_libraries_is_a_type_error() -> None:

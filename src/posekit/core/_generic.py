@@ -289,7 +289,14 @@ class GenericOps:
         return bool(m >= tiny)
 
     def scale_free(
-        self, c: list[Any], n2: Any, a: Any, k: int, name: str, zero: str | None
+        self,
+        c: list[Any],
+        n2: Any,
+        a: Any,
+        k: int,
+        name: str,
+        zero: str | None,
+        carried: bool = False,
     ) -> tuple[list[Any], Any, Any]:
         """For a formula that does not depend on the norm of the vector ``c`` (the entries
         of the poses of ``a``, ``k`` trailing dimensions; ``n2 = |c|²``): ``c`` and
@@ -298,27 +305,62 @@ class GenericOps:
         where nothing was done), zero vectors refused with ``zero`` (kept with None),
         NaN and infinity refused. The scale is cut from the gradient (a constant factor:
         formulas in ``m`` and ``c'`` keep their derivatives). Eagerly one reduction tells
-        that nothing needs doing (:meth:`_in_range`)."""
+        that nothing needs doing (:meth:`_in_range`).
+
+        ``carried``: ``c`` is the whole last axis of ``a`` (``k = 1``), and the caller's
+        formula divides every output entry by ``n2`` (or its root), so that under tracing a
+        zero, NaN or infinite vector makes all its outputs NaN by itself (a rescaled
+        infinity is NaN): no refusal mask is then kept (it would cost a quarter of
+        ``q2r``'s time under ``jax.jit``), and the scale is not returned (None)."""
         xp = self.xp
         tiny = float(xp.finfo(self.dtype).smallest_normal)
-        if not (self.traced or tracing(n2)) and self._in_range(n2, tiny):
+        traced = self.traced or tracing(n2)
+        if not traced and self._in_range(n2, tiny):
             return c, n2, 1.0
-        self.refuse_nonfinite(a, k, name)
-        if (self.traced or tracing(n2)) and library(n2) == "jax":
+        if not (traced and carried):
+            self.refuse_nonfinite(a, k, name)
+        if traced and library(n2) == "jax":
             # under jax.jit the rescaling runs only for a batch that needs it (lax.cond
             # on one reduction; under vmap both branches, as where would)
-            lax = sys.modules["jax"].lax
-            ok = self.xp.all((n2 >= tiny) & (n2 < math.inf))
-            c, n2, f = lax.cond(
+            c, n2, f = self._rescaled_jax(c, n2, tiny, a if carried else None)
+        else:
+            c, n2, f = self._rescaled(c, n2, tiny)
+        if zero is None or (traced and carried):
+            return c, n2, f
+        return c, self.refuse_zero(n2, zero), f
+
+    def _rescaled_jax(
+        self, c: list[Any], n2: Any, tiny: float, a: Any
+    ) -> tuple[list[Any], Any, Any]:
+        """:meth:`_rescaled` under ``jax.jit`` in a ``lax.cond``: for a batch that needs
+        it. The operands of a cond are materialised: with ``a`` (``c`` its last axis) the
+        cond takes and returns the array read, which costs nothing when no pose needs
+        rescaling, and ``c`` and ``n2`` are computed again from what it returns (the
+        columns as operands cost as much as the whole formula); no scale is returned."""
+        lax = sys.modules["jax"].lax
+        ok = self.xp.all((n2 >= tiny) & (n2 < math.inf))
+        if a is None:
+            return lax.cond(
                 ok,
                 lambda c, n2: (c, n2, self.xp.ones_like(n2)),
                 lambda c, n2: self._rescaled(c, n2, tiny),
                 c,
                 n2,
             )
-        else:
-            c, n2, f = self._rescaled(c, n2, tiny)
-        return c, (n2 if zero is None else self.refuse_zero(n2, zero)), f
+        n = len(c)
+
+        def rescaled(a: Any) -> Any:
+            c2, _, _ = self._rescaled([a[..., i] for i in range(n)], n2_of(a), tiny)
+            return self.stack(c2)
+
+        def n2_of(a: Any) -> Any:
+            s = a[..., 0] * a[..., 0]
+            for i in range(1, n):
+                s = s + a[..., i] * a[..., i]
+            return s
+
+        a = lax.cond(ok, lambda a: a, rescaled, a)
+        return [a[..., i] for i in range(n)], n2_of(a), None
 
     def _rescaled(self, c: list[Any], n2: Any, tiny: float) -> tuple[list[Any], Any, Any]:
         """:meth:`scale_free`'s arithmetic: ``c / m``, its squared norm, and ``m``."""

@@ -104,20 +104,26 @@ def r_entries(w: Any, x: Any, y: Any, z: Any, s: Any) -> tuple[Any, ...]:
     )
 
 
-def x_quat(xp: Any, q: object, name: str = "q") -> tuple[list[Any], Any, GenericOps]:
+def x_quat(
+    xp: Any, q: object, name: str = "q", carried: bool = False
+) -> tuple[list[Any], Any, GenericOps]:
     """Components of ``q`` (namespace ``xp``), ``|q|²`` with zero refused, and the ops,
     for formulas that do not depend on ``|q|``: ``q`` is rescaled where ``|q|²`` is not a
-    normal number (:meth:`GenericOps.scale_free`)."""
+    normal number (:meth:`GenericOps.scale_free`; ``carried`` as there: every output entry
+    is divided by ``|q|²``)."""
     a, ops = generic_in(q, xp, name, (4,), finite=False)
     c = cols(a, 4)
     with ops.quiet(over="ignore", invalid="ignore"):
         n2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]
-    c, n2, _ = ops.scale_free(c, n2, a, 1, name, _ZERO_Q.replace("q:", f"{name}:", 1))
+    zero = _ZERO_Q.replace("q:", f"{name}:", 1)
+    c, n2, _ = ops.scale_free(c, n2, a, 1, name, zero, carried=carried)
     return c, n2, ops
 
 
 def _x_q2r(xp: Any, q: object, hom: bool) -> Any:
-    (w, x, y, z), n2, ops = x_quat(xp, q)
+    # 3x3: each entry has a factor 2 / |q|² (a traced bad q is NaN by itself); 4x4: its
+    # constant entries would not be, and the refusal mask makes them NaN
+    (w, x, y, z), n2, ops = x_quat(xp, q, carried=not hom)
     e = r_entries(w, x, y, z, 2.0 / n2)
     if hom:
         return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
