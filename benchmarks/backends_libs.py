@@ -113,6 +113,26 @@ def _posekit_unchecked() -> dict[str, Op]:
     return ops
 
 
+def _posekit_generic() -> dict[str, Op]:
+    """posekit's generic path on plain CPU tensors: the one a tensor that requires a
+    gradient takes (the gradient itself is not recorded here, as in every column), which
+    plain tensors leave for the NumPy path (``posekit.core._torch_cpu``)."""
+    return {k: Op(_generic_path(op.call), op.text, op.pre, op.post) for k, op in _posekit().items()}
+
+
+def _generic_path(f: Callable[..., Any]) -> Callable[..., Any]:
+    def call(*args: Any) -> Any:
+        from posekit.core import _torch_cpu
+
+        _torch_cpu.ENABLED = False
+        try:
+            return f(*args)
+        finally:
+            _torch_cpu.ENABLED = True
+
+    return call
+
+
 def _roma() -> dict[str, Op]:
     import roma
 
@@ -260,6 +280,17 @@ LIBS = (
         "posekit",
         _posekit_unchecked,
         accuracy=False,
+    ),
+    Lib(
+        "posekit.torch.generic",
+        "posekit on torch, autograd path",
+        "torch",
+        "posekit",
+        "posekit",
+        _posekit_generic,
+        accuracy=False,
+        note="the generic path, which tensors that require a gradient take (plain CPU "
+        "tensors take the NumPy path); timed without recording a gradient, as every column",
     ),
     Lib("roma", "roma", "torch", "roma", "roma", _roma),
     Lib("kornia", "kornia", "torch", "kornia", "kornia", _kornia),

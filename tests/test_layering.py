@@ -6,7 +6,8 @@ The layers, bottom up (:data:`LAYERS`), and what each may import at module level
 - ``checks``: argument coercion and every validator (``_checks``; the validity of poses,
   tolerances and the rotation test, in ``_checks.poses``), on NumPy alone;
 - ``ops``: the operations objects, assembly and input adapters, dispatch and blocking
-  (``core._ops``), the generic path (``core._generic``), the compiled kernels and Dask;
+  (``core._ops``), the generic path (``core._generic``), the compiled kernels, Dask and
+  plain PyTorch CPU tensors on the NumPy path (``core._torch_cpu``);
   they may import ``checks``;
 - ``formulas``: the core modules, one per representation; they may import ``checks``,
   ``ops`` and the formula modules before them;
@@ -41,6 +42,7 @@ LAYERS = {
         "core._kernel_loops",
         "core._kernel_source",
         "core._kernels",
+        "core._torch_cpu",
         "core._ops",
         "core._generic",
         "core._dask",

@@ -5,6 +5,11 @@ arrays, calls a posekit function (under ``jax.jit`` for ``jax-jit``), checks the
 dtype and device of what comes back and turns it into NumPy for the comparison with
 posekit's NumPy result. A library that is not installed is skipped, saying so; CuPy is
 skipped without a GPU.
+
+Plain CPU tensors that need no gradient take the NumPy path (``posekit.core._torch_cpu``):
+``torch-f32`` and ``torch-f64`` switch that off, so that these tests run the generic path
+on eager PyTorch, as every test in this directory does unless it takes the
+``torch-numpy-*`` parameters (the route users get by default).
 """
 
 from __future__ import annotations
@@ -99,6 +104,8 @@ BACKENDS = (
     "jax-f32",
     "torch-f32",
     "torch-f64",
+    "torch-numpy-f32",
+    "torch-numpy-f64",
     "cupy",
 )
 
@@ -107,3 +114,12 @@ BACKENDS = (
 def xp(request: pytest.FixtureRequest) -> Backend:
     """The array library under test (see :class:`Backend`)."""
     return _make(request.param)
+
+
+@pytest.fixture(autouse=True)
+def _torch_route(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The NumPy path for plain CPU tensors only with a ``torch-numpy-*`` parameter."""
+    from posekit.core import _torch_cpu
+
+    param = getattr(getattr(request.node, "callspec", None), "params", {}).get("xp", "")
+    monkeypatch.setattr(_torch_cpu, "ENABLED", str(param).startswith("torch-numpy"))

@@ -343,12 +343,18 @@ def _elsewhere(
     """A call whose NumPy path met an array of another library (:class:`ForeignArray`,
     raised by an input adapter): ``generic(xp, ...)`` with that library's namespace, or
     :func:`lazy` for Dask; a mix of libraries (keyword arguments included) is the
-    ``TypeError`` of :func:`foreign`."""
+    ``TypeError`` of :func:`foreign`. Plain PyTorch CPU tensors that need no gradient
+    take the NumPy path (:mod:`posekit.core._torch_cpu`)."""
     xp = foreign((*args, *kwargs.values()))
     if xp is LAZY:
         return lazy(wrapper, *args, **kwargs)
     if xp is None:
         raise exc
+    if xp.__name__.endswith("torch"):
+        from . import _torch_cpu
+
+        if _torch_cpu.takes(args, kwargs):
+            return _torch_cpu.run(wrapper, args, kwargs)
     if trails is not None:
         from ._generic import generic_blocks
 
@@ -451,7 +457,8 @@ def foreign(args: Sequence[Any]) -> Any:
     return array_namespace(*arrays)
 
 
-#: What :func:`foreign` gives for dask arrays: map the NumPy function over blocks.
+#: What :func:`foreign` gives for dask arrays: map the NumPy function over blocks (and
+#: :func:`other` for plain PyTorch CPU tensors: run the NumPy function on them).
 LAZY = "dask"
 
 
@@ -469,7 +476,14 @@ def _lazy_or_mix(args: Sequence[Any]) -> str:
 
 def lazy(f: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
     """``f(*args, **kwargs)`` with dask arrays among ``args``: a lazy dask array whose
-    blocks are ``f`` of NumPy blocks (see :mod:`posekit.core._dask`, imported only now)."""
+    blocks are ``f`` of NumPy blocks (see :mod:`posekit.core._dask`, imported only now).
+    With plain PyTorch CPU tensors instead (:func:`other`): ``f`` on them as NumPy arrays,
+    at once (:func:`posekit.core._torch_cpu.run`)."""
+    torch = sys.modules.get("torch")
+    if torch is not None and any(isinstance(a, torch.Tensor) for a in (*args, *kwargs.values())):
+        from . import _torch_cpu
+
+        return _torch_cpu.run(f, args, kwargs)
     from ._dask import apply
 
     return apply(f, args, kwargs)
@@ -503,18 +517,28 @@ def cols(a: Any, n: int) -> list[Any]:
 
 def other(*args: Any) -> Any:
     """:func:`foreign` of ``args`` when one of them is not of a NumPy-path type, else None:
-    the test a public function makes, inline, after its single-pose fast path."""
+    the test a public function makes, inline, after its single-pose fast path. Plain
+    PyTorch CPU tensors that need no gradient give :data:`LAZY` too: :func:`lazy` then
+    runs the NumPy function on them (:mod:`posekit.core._torch_cpu`)."""
     for a in args:
         if type(a) not in _NATIVE:
-            return foreign(args)
+            xp = foreign(args)
+            if xp is not None and xp is not LAZY and xp.__name__.endswith("torch"):
+                from . import _torch_cpu
+
+                return LAZY if _torch_cpu.takes(args, {}) else xp
+            return xp
     return None
 
 
 def eager_other(*args: Any) -> Any:
-    """:func:`other` for callers with no lazy path (the classes): None for Dask arrays,
-    which then meet the NumPy path's refusal ("compute first")."""
-    xp = other(*args)
-    return None if xp is LAZY else xp
+    """:func:`other` for callers with no lazy path (the classes): the namespace (PyTorch
+    tensors too), None for Dask arrays, which then meet the NumPy path's refusal
+    ("compute first")."""
+    for a in args:
+        if type(a) not in _NATIVE:
+            return eager_foreign(args)
+    return None
 
 
 def eager_foreign(args: Sequence[Any]) -> Any:
