@@ -438,15 +438,17 @@ def _quaternion_cases() -> list[Case]:
 
 def cases() -> list[Case]:
     """Every batch case, in table order."""
+    from .cases_batch32 import float32_cases
     from .cases_batch_se3 import compose_cases, point_cases, se3_cases
 
-    return [
+    float64 = [
         *_angle_cases(),
         *_quaternion_cases(),
         *compose_cases(),
         *point_cases(),
         *se3_cases(),
     ]
+    return [*float64, *float32_cases(float64)]
 
 
 #: The two conversions of the scaling sweep.

@@ -188,8 +188,9 @@ class Case:
     ``kind`` is ``"single"`` (one pose, microseconds per call) or ``"batch"`` (N poses,
     nanoseconds per element; ``make(rng, n)`` makes N of everything). ``error(inputs,
     reference, got)`` returns the largest deviation of ``got`` (already read into posekit's
-    convention) from the correct result; ``reference`` is posekit's (or the NumPy floor's)
-    result on the same inputs. ``group`` selects the targets that apply (see targets.py).
+    convention) from the correct result, at most ``atol`` for a correct variant;
+    ``reference`` is posekit's (or the NumPy floor's) result on the same inputs. ``group``
+    selects the targets that apply (see targets.py).
     """
 
     name: str
@@ -200,6 +201,7 @@ class Case:
     error: Callable[[Inputs, Any, Any], float]
     variants: tuple[Variant, ...]
     edges: Callable[[], list[Edge]] = field(default=lambda: [])
+    atol: float = ATOL  # the largest error a correct variant may have (float32: more)
 
     @property
     def ident(self) -> str:

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .registry import ATOL, Case, Edge, Inputs, Timed, Variant
+from .registry import Case, Edge, Inputs, Timed, Variant
 from .timing import Settings, calibrate, interleaved, once, quantiles, traced_call
 
 SEED = 20240601
@@ -199,7 +199,7 @@ def _check_edges(checker: Checker, v: Variant) -> list[str]:
             failed.append(f"does not reject {edge.label}")
             continue
         err = error_of(checker.case, edge.inputs, ref, got)
-        if not err <= ATOL:
+        if not err <= checker.case.atol:
             failed.append(f"{edge.label} (error {err:.1e})")
     return failed
 
@@ -217,7 +217,7 @@ def check(checker: Checker, r: Result, n: int) -> Timed | None:
         return o.fn
     ref = checker.floor_reference(n) if checker.judged_by_floor(v) else checker.reference(n)
     err = error_of(checker.case, checker.inputs(n), ref, o.got)
-    if not err <= ATOL:
+    if not err <= checker.case.atol:
         r.status, r.detail = "wrong", f"max error {err:.1e} on generic inputs"
         return None
     failed = _check_edges(checker, v)

@@ -22,6 +22,8 @@ MEMORY_RATIO = 3.0
 COPY_RATIO = 3.0
 #: The batch cases with a target against the copy floor (issue 12).
 COPY_CASES = ("r2q", "q2r", "qqmul", "tr2eul", "eul2r")
+#: The suffix of a float32 batch case (:mod:`benchmarks.cases_batch32`): same targets.
+F32 = "_f32"
 BATCH_PEERS = ("scipy", "scipy.fast", "pytransform3d", "pytransform3d.fast", "quaternion")
 
 
@@ -101,7 +103,7 @@ def _batch(case: str, libs: dict[str, Result]) -> list[Verdict]:
         if r is not None and r.timed:
             out.append(_ratio(case, f"as fast as {LABELS[lib]}", mine, r, 1.0))
     copy = libs.get("copy")
-    if mine.case.name in COPY_CASES and copy is not None and copy.timed:
+    if mine.case.name.removesuffix(F32) in COPY_CASES and copy is not None and copy.timed:
         out.append(_ratio(case, "within 3x of the copy floor", mine, copy, COPY_RATIO))
     if mine.mem is not None:
         out.append(
