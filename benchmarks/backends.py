@@ -39,7 +39,8 @@ Row = dict[str, Any]
 
 def environment() -> dict[str, str]:
     env = dict(os.environ)
-    env.update(SCIPY_ARRAY_API="1", XLA_FLAGS=XLA_FLAGS, OMP_NUM_THREADS="1")
+    # one thread for every library, posekit's compiled kernels (numba) included
+    env.update(SCIPY_ARRAY_API="1", XLA_FLAGS=XLA_FLAGS, OMP_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
     env.setdefault("PYTHONPATH", str(machine.ROOT / "src"))
     return env
 
@@ -77,10 +78,14 @@ def machine_rows() -> list[tuple[str, str]]:
         ("Python", sys.version.split()[0]),
         ("posekit", machine.posekit_version()),
         ("load average before", machine.load()),
-        ("threads", f"one: torch.set_num_threads(1), XLA_FLAGS='{XLA_FLAGS}', OMP_NUM_THREADS=1"),
+        (
+            "threads",
+            f"one: torch.set_num_threads(1), XLA_FLAGS='{XLA_FLAGS}', OMP_NUM_THREADS=1, "
+            "NUMBA_NUM_THREADS=1",
+        ),
     ]
     seen = set()
-    for dist in ("numpy", "torch", "jax", "jaxlib", *(lib.dist for lib in bl.LIBS)):
+    for dist in ("numpy", "numba", "torch", "jax", "jaxlib", *(lib.dist for lib in bl.LIBS)):
         if dist not in seen and dist != "posekit":
             seen.add(dist)
             out.append((dist, bl.version(dist)))

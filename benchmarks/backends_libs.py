@@ -271,7 +271,16 @@ _NO_P3D = (
 )
 
 LIBS = (
-    Lib("posekit.torch", "posekit on torch", "torch", "posekit", "posekit", _posekit),
+    Lib(
+        "posekit.torch",
+        "posekit on torch",
+        "torch",
+        "posekit",
+        "posekit",
+        _posekit,
+        note="plain CPU tensors (no gradient required) run on posekit's NumPy path, with its "
+        "compiled kernels where numba is installed (the numba row above), one thread",
+    ),
     Lib(
         "posekit.torch.nocheck",
         "posekit on torch, check=False",
