@@ -77,18 +77,92 @@ _BOTTOM = """
                 bad += 1
                 continue"""
 
-#: The loop of a plan's angles: written in the order ``i0 i1 i2``, times ``g``.
-ANGLES = (
-    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
-    tol, lock, g = F(tol), F(lock), F(g)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
+#: Poses per block of the blocked loops (:data:`ANGLES`).
+BLOCK = 1024
+
+
+def _flagged(call: str, flags: tuple[str, ...], indent: str) -> str:
+    """``call`` under ``if`` statements on the (bool) ``flags``, one copy of it in each of
+    their ``2^k`` branches: a function called with ``forceinline`` is inlined by LLVM into
+    each, where the flags are known, and loses its branches on them (the loop it holds
+    runs without them). numba types it once (the flags are variables, not literals)."""
+    if not flags:
+        return f"{indent}{call}\n"
+    inner = _flagged(call, flags[1:], indent + "    ")
+    return f"{indent}if {flags[0]}:\n{inner}{indent}else:\n{inner}"
+
+
+def _flat_reads(a: str) -> str:
+    """The nine rotation entries of pose i of ``a``, flat (``16 i`` + ... with ``hom``,
+    ``9 i`` + ... without: constant strides once ``hom`` is constant)."""
+    return (
+        "("
+        + ", ".join(
+            f"F({a}[i * w + ({4 * r + c} if hom else {3 * r + c})])"
+            for r in range(3)
+            for c in range(3)
+        )
+        + ")"
+    )
+
+
+#: The block of a plan's angles (inlined into :data:`ANGLES`): poses ``s`` to ``s + m``
+#: of the flat rotations (or transforms, ``hom``) ``a``, one straight-line loop, which
+#: LLVM vectorises: the test (``nb`` counts the poses that fail; what such a pose gets is
+#: garbage, the caller discards it and runs the NumPy path), the formula, the angles
+#: ``e[i0], e[i1], e[i2]`` times ``g`` (chosen by selects) into the flat ``out``.
+ANGLES_BLOCK = (
+    """(a, out, s, m, tol, check, lock, zero_last, flip, hom, i0, i1, i2, g):
+    w = 16 if hom else 9
+    a, out = a[s * w : (s + m) * w], out[3 * s : 3 * (s + m)]
+    nb = 0
+    for i in range(m):
+        r = """
+    + _flat_reads("a")
     + """
+        t = F(0.0)
+        if hom:
+            t = """
+    + _tree([f"F(a[i * 16 + {k}])" for k in (3, 7, 11, 12, 13, 14, 15)])
+    + """
+        t = t if check else t + """
+    + _tree([f"r[{j}]" for j in range(9)])
+    + """
+        ok = (t - t == 0.0) & (single_rotation_ok(r, tol) | (not check))
+        nb += 0 if ok else 1
         e = PLAN(r, zero_last, lock)
         if flip:
             e = zyz_flip(r, e, lock)
-        out[i, 0], out[i, 1], out[i, 2] = e[i0] * g, e[i1] * g, e[i2] * g
+"""
+    + "".join(
+        f"        out[3 * i + {c}] = (e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g\n"
+        for c, k in enumerate(("i0", "i1", "i2"))
+    )
+    + """    return nb
+"""
+)
+
+#: The loop of a plan's angles: ``a`` the flat ``(N, 3, 3)`` rotations or ``(N, 4, 4)``
+#: transforms (C order), ``out`` the flat ``(N, 3)`` angles, written in the order
+#: ``i0 i1 i2``, times ``g``. Blocks of :data:`BLOCK` poses, each by :data:`ANGLES_BLOCK`
+#: called with its flags constant.
+ANGLES = (
+    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
+    tol, lock, g = F(tol), F(lock), F(g)
+    n = out.shape[0] // 3
+    hom = a.shape[0] == 16 * n
+    bad = 0
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        s = blk * BLOCK
+        m = min(BLOCK, n - s)
+        nb = 0
+"""
+    + _flagged(
+        "nb = BLOCK_PLAN(a, out, s, m, tol, check, lock, zero_last, flip, hom, i0, i1, i2, g)",
+        ("zero_last", "flip", "hom"),
+        "        ",
+    )
+    + """        bad += nb
     return bad
 """
 )

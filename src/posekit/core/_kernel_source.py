@@ -20,7 +20,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from ._kernel_loops import ANGLES, LOOPS, MATRIX
+from ._kernel_loops import ANGLES, ANGLES_BLOCK, BLOCK, LOOPS, MATRIX
 
 
 def load(text: str) -> Any:
@@ -130,18 +130,23 @@ def source(float_type: str) -> str:
         "import numpy as np",
         "from numba import njit, prange",
         f"F = {float_type}",
+        f"BLOCK = {BLOCK}",
         *(f"{k} = {_const(v)}" for k, v in sorted(consts.items())),
     ]
     bodies = dict(LOOPS)
     for seq in plans():
         bodies[f"mat_{seq}"] = MATRIX.replace("PLAN", f"matrix_{seq}")
-        bodies[f"ang_{seq}"] = ANGLES.replace("PLAN", f"extract_{seq}")
+        bodies[f"ang_{seq}"] = ANGLES.replace("BLOCK_PLAN", f"ang_block_{seq}")
     loops = [
-        f"@njit(cache=True{par})\ndef {name}_{s}{body}"
+        f'@njit(cache=True, error_model="numpy"{par})\ndef {name}_{s}{body}'
         for name, body in bodies.items()
         for s, par in (("s", ""), ("p", ", parallel=True"))
     ]
-    return "\n\n\n".join(["\n".join(head), *done.values(), *loops]) + "\n"
+    blocks = [
+        f"@{_INLINE}\ndef ang_block_{seq}" + ANGLES_BLOCK.replace("PLAN", f"extract_{seq}")
+        for seq in plans()
+    ]
+    return "\n\n\n".join(["\n".join(head), *done.values(), *blocks, *loops]) + "\n"
 
 
 def _const(v: Any) -> str:
@@ -149,6 +154,12 @@ def _const(v: Any) -> str:
     if isinstance(v, tuple):
         return "(" + "".join(f"F({e!r}), " for e in v) + ")"
     return f"F({v!r})"
+
+
+#: The decorator of a copied formula: inlined by LLVM into the loop that calls it (where a
+#: loop of straight-line code vectorises; numba's own ``inline="always"`` compiles 10 times
+#: slower), and no zero-divisor test on its divisions (error_model "numpy").
+_INLINE = 'njit(forceinline=True, error_model="numpy")'
 
 
 def _copy(
@@ -179,7 +190,10 @@ def _copy(
         fname = str(getattr(f, "__name__", ""))
         if getattr(math, fname, None) is not f:
             raise TypeError(f"posekit kernels: cannot compile {f!r}")
-        done[name] = f"{name} = math.{fname}"
+        g = _kernel_math(fname)
+        if g is not None:
+            _copy(g, f"_km_{fname}", done, consts)
+        done[name] = f"{name} = {'_km_' if g is not None else 'math.'}{fname}"
         return
     fn = ast.parse(textwrap.dedent(inspect.getsource(f))).body[0]
     if not isinstance(fn, ast.FunctionDef):
@@ -192,10 +206,12 @@ def _copy(
         for k, v in bind.items():
             fn = _substitute(fn, ast.Name(k, ast.Load()), ast.Constant(v))
     fn = rw.visit(_unroll(fn))
-    fn.name, fn.decorator_list = name, [ast.Name("njit", ast.Load())]
+    fn.name, fn.decorator_list = name, [ast.parse(_INLINE, mode="eval").body]
     done[name] = ""  # placeholder: recursion stops here, order follows dependencies
     for g in sorted(rw.names):
         v = f.__globals__.get(g, getattr(this, "__dict__", {}).get(g))
+        if g.startswith("_km_"):
+            v = _kernel_math(g[4:])
         if isinstance(v, types.FunctionType):
             _copy(v, g, done, consts)
         elif isinstance(v, float) or (
@@ -238,6 +254,10 @@ class _Rewrite:
             def visit_Attribute(s, n: ast.Attribute) -> Any:
                 if _is_ops(n.value):
                     return ast.Name(f"_ops_{n.attr}", ast.Load())
+                m = n.value
+                if isinstance(m, ast.Name) and m.id == "math" and _kernel_math(n.attr):
+                    self.names.add(f"_km_{n.attr}")
+                    return ast.Name(f"_km_{n.attr}", ast.Load())
                 s.generic_visit(n)
                 return n
 
@@ -267,6 +287,19 @@ class _Rewrite:
                 return n
 
         return T().visit(node)
+
+
+def _kernel_math(name: str) -> Any:
+    """The function of :mod:`posekit.core._kernel_math` that replaces ``math.<name>`` in the
+    kernels (a vectorisable one), or None."""
+    import math
+    import types
+
+    from . import _kernel_math as km
+
+    g = getattr(km, name, None)
+    ok = isinstance(g, types.FunctionType) and g.__module__ == km.__name__
+    return g if ok and hasattr(math, name) else None
 
 
 def _specialise(fn: Any, this: Any, names: set[str]) -> Any:

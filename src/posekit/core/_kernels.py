@@ -212,8 +212,9 @@ def euler_angles(
         g = 1.0 / unit_factor(unit)
     except (TypeError, ValueError):
         return None
-    out = np.empty((len(a), 3), a.dtype)
-    args = (a, out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
+    out = np.empty(len(a) * 3, a.dtype)
+    flat = np.ascontiguousarray(a).reshape(-1)
+    args = (flat, out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
     if run(f"ang_{_seq(p)}", len(a), *args):
         return None
     return out.reshape(*R.shape[:-2], 3)  # type: ignore[attr-defined]
