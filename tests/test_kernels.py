@@ -8,6 +8,8 @@ the threaded loop is bit-identical to the serial one.
 
 from __future__ import annotations
 
+import platform
+import re
 import subprocess
 import sys
 
@@ -15,7 +17,7 @@ import numpy as np
 import pytest
 
 import posekit as pk
-from posekit.core import _kernel_source, _kernels
+from posekit.core import _kernel_loops, _kernel_source, _kernels
 from strategies import SEQUENCES, SPECIAL_ANGLES, half_turn, lock_middles, rodrigues
 
 numba = pytest.importorskip("numba")
@@ -107,22 +109,66 @@ def test_euler_sequences(rng, monkeypatch, seq) -> None:
     assert_ulps(R, want, 4)
     got, want = both(monkeypatch, pk.tr2euler, R, seq, unit="deg")
     assert_angles(np.radians(got), np.radians(want), 8)
+    R32 = R.astype(np.float32)
+    got, want = both(monkeypatch, pk.tr2euler, R32, seq)
+    assert_angles(got, want, 8)
 
 
-def test_euler_kernels_are_for_float64(rng, monkeypatch) -> None:
-    """On float32, NumPy's vectorised trigonometry is as fast: the NumPy path runs."""
+def block_rotations(rng: np.random.Generator, n: int, seq: str) -> np.ndarray:
+    """``n`` rotations: random, at gimbal lock of ``seq`` and 1e-12 and 1e-7 either side,
+    identities and half turns, shuffled (so that every block of the kernel holds some)."""
+    a = rng.uniform(-np.pi, np.pi, (n, 3))
+    deltas = (-1e-7, -1e-12, 0.0, 1e-12, 1e-7)
+    a[: n // 2, 1] = rng.choice([b + d for b in lock_middles(seq) for d in deltas], n // 2)
+    R = pk.euler2r(seq, a)
+    k = max(1, n // 8)
+    R[:k] = np.eye(3)
+    R[k : 2 * k] = [half_turn(v) for v in rng.normal(size=(k, 3))]
+    return R[rng.permutation(n)]
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+@pytest.mark.parametrize("n", [1, 5, _kernel_loops.BLOCK, 2 * _kernel_loops.BLOCK + 37])
+def test_euler_angle_blocks(rng, monkeypatch, n, dtype) -> None:
+    """Fewer poses than a block, a block, blocks and a partial one: every pose as on the
+    NumPy path, 3x3 and 4x4, with and without the check; a bad pose in the last block
+    hands the batch to the NumPy path, which raises its error at the pose's index."""
+    for seq in ("ZYZ", "XYZ", "zyx", "YXY"):
+        R = block_rotations(rng, n, seq.upper()).astype(dtype)
+        T = np.tile(np.eye(4, dtype=dtype), (n, 1, 1))
+        T[:, :3, :3], T[:, :3, 3] = R, rng.normal(size=(n, 3))
+        for x, check in ((R, True), (T, True), (T, False)):
+            assert_angles(*both(monkeypatch, pk.tr2euler, x, seq, check=check), 8)
+        R[n - 1, 0] *= 1.01
+        monkeypatch.setenv("POSEKIT_KERNELS", "always")
+        with pytest.raises(
+            ValueError, match=rf"expected a rotation .*\(at batch index \({n - 1},\)\)"
+        ):
+            pk.tr2euler(R, seq)
+        T[n - 1, 2, 3] = np.nan
+        with pytest.raises(ValueError, match=rf"finite.*\({n - 1}, 2, 3\)"):
+            pk.tr2euler(T, seq, check=False)
+        monkeypatch.delenv("POSEKIT_KERNELS")
+    R = block_rotations(rng, n, "ZYZ").astype(dtype)
+    got, want = both(monkeypatch, pk.tr2eul, R, flip=True)
+    assert_angles(got, want, 8)
+
+
+def test_euler_angle_kernels_take_float32(rng, monkeypatch) -> None:
+    """The angles' kernels run on float32 too (vectorised, they beat NumPy's float32
+    path); the matrices' do not (NumPy's vectorised float32 trigonometry is as fast)."""
     monkeypatch.setenv("POSEKIT_KERNELS", "always")
     R = pk.q2r(_unit(rng, 50))
     zyz = pk.core.euler.ZYZ
     assert _kernels.euler_angles(zyz, R, False, (0, 1, 2), "rad", (True, None)) is not None
     f32 = R.astype(np.float32)
-    assert _kernels.euler_angles(zyz, f32, False, (0, 1, 2), "rad", (True, None)) is None
+    assert _kernels.euler_angles(zyz, f32, False, (0, 1, 2), "rad", (True, None)) is not None
     assert _kernels.euler_matrix(zyz, (f32[:, 0],), "rad", (0, 1, 2)) is None
     assert pk.tr2eul(f32).dtype == np.float32
 
 
-def test_zyz_and_rpy(rng, monkeypatch) -> None:
-    dtype = np.float64
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_zyz_and_rpy(rng, monkeypatch, dtype) -> None:
     a = lock_angles(rng, "ZYZ").astype(dtype)
     R, want = both(monkeypatch, pk.eul2r, a)
     assert_ulps(R, want, 4)
@@ -354,6 +400,21 @@ def test_kernel_conditions_are_branch_free(monkeypatch) -> None:
     assert "if type(t2) is float and t2 == F(0.0):" in text  # not a comparison of numbers
 
 
+@pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="x86 assembly")
+def test_the_euler_angle_loop_is_vectorised() -> None:
+    """The loop over a block computes several poses per instruction: packed divisions
+    (atan2's, polar's) and packed square roots (hypot's) in its assembly."""
+    text = _kernel_source.source("float").replace("cache=True", "cache=False")
+    mod = _kernel_source.load(text)
+    R = pk.q2r(_unit(np.random.default_rng(1), 40))
+    out = np.empty(3 * len(R))
+    assert mod.ang_ZYZ_s(R.reshape(-1), out, 1e-4, True, 1e-6, False, False, 0, 1, 2, 1.0) == 0
+    np.testing.assert_allclose(out.reshape(-1, 3), pk.tr2eul(R), atol=1e-13)
+    asm = mod.ang_ZYZ_s.inspect_asm(mod.ang_ZYZ_s.signatures[0])
+    assert re.search(r"\bv?divpd\b", asm)
+    assert re.search(r"\bv?sqrtpd\b", asm)
+
+
 def test_unsafe_norms_take_the_rescaling_path(monkeypatch) -> None:
     q = np.tile([1e-200, 0.0, 0.0, 1e-200], (20, 1))
     got, want = both(monkeypatch, pk.q2r, q)
@@ -383,6 +444,16 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
         assert getattr(mod, f"{name}_s")(*inputs, a, *params) == 0
         assert getattr(mod, f"{name}_p")(*inputs, b, *params) == 0
         np.testing.assert_array_equal(a, b)
+    T = np.tile(np.eye(4, dtype=dtype), (len(R), 1, 1))
+    T[:, :3, :3] = R
+    for name in ("ang_ZYZ", "ang_XYZ", "ang_YXY"):
+        for x in (R, T):
+            for zero_last, flip in ((False, False), (True, False), (False, True)):
+                params = (1e-4, True, 1e-6, zero_last, flip, 2, 0, 1, 1.0)
+                a, b = (np.empty(3 * len(R), dtype) for _ in range(2))
+                assert getattr(mod, f"{name}_s")(x.reshape(-1), a, *params) == 0
+                assert getattr(mod, f"{name}_p")(x.reshape(-1), b, *params) == 0
+                np.testing.assert_array_equal(a, b)
 
 
 def test_the_threaded_path_is_taken_and_respects_the_thread_count(rng, monkeypatch) -> None:

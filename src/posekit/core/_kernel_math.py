@@ -14,13 +14,16 @@ float32 for a float32 kernel; the constants are chosen to exist in both formats.
 from __future__ import annotations
 
 import math
-from decimal import Decimal, localcontext
+from typing import Any
 
 # -- atan2, hypot ------------------------------------------------------------------------
 
 
-def _atan_decimal(x: Decimal) -> Decimal:
-    """atan(x) for 0 <= x <= 1, to 50 digits (two halvings, then the Taylor series)."""
+def _atan_decimal(x: Any) -> Any:
+    """atan(x) for a Decimal 0 <= x <= 1, to 50 digits (two halvings, then the Taylor
+    series)."""
+    from decimal import Decimal, localcontext
+
     with localcontext() as ctx:
         ctx.prec = 60
         for _ in range(2):  # atan(x) = 2 atan(x / (1 + sqrt(1 + x^2)))
@@ -33,23 +36,28 @@ def _atan_decimal(x: Decimal) -> Decimal:
         return 4 * total
 
 
-def _split(v: Decimal) -> tuple[float, float]:
-    """``v`` as ``hi + lo``: ``hi`` on 24 bits (exact in float32 and float64), ``lo`` the
-    rest rounded to float64 (in float32 it keeps 24 more bits: about 48 in all)."""
+def _split(v: Any) -> tuple[float, float]:
+    """The Decimal ``v`` as ``hi + lo``: ``hi`` on 24 bits (exact in float32 and float64),
+    ``lo`` the rest rounded to float64 (in float32 it keeps 24 more bits: 48 in all)."""
+    from decimal import Decimal
+
     m, e = math.frexp(float(v))
     hi = math.ldexp(float(round(m * 2**24)), e - 24)
     return hi, float(v - Decimal(hi))
 
 
-_PI_DEC = 4 * _atan_decimal(Decimal(1))
-#: atan(k / 4), k = 1 ... 4, split as hi + lo.
-(_A1H, _A1L), (_A2H, _A2L), (_A3H, _A3L), (_A4H, _A4L) = (
-    _split(_atan_decimal(Decimal(k) / 4)) for k in range(1, 5)
-)
-_PIH, _PIL = _split(_PI_DEC)
+def _constants() -> tuple[tuple[float, float], ...]:
+    """atan(k / 4) for k = 1 ... 4, π and π/2, each split as hi + lo."""
+    from decimal import Decimal
+
+    pi = 4 * _atan_decimal(Decimal(1))
+    atans = [_atan_decimal(Decimal(k) / 4) for k in range(1, 5)]
+    return tuple(_split(v) for v in (*atans, pi, pi / 2))
+
+
+(_A1H, _A1L), (_A2H, _A2L), (_A3H, _A3L), (_A4H, _A4L), (_PIH, _PIL), (_PI2H, _PI2L) = _constants()
 #: The Taylor coefficients of atan(u) / u - 1 in u^2: -1/3, 1/5, ..., 1/25.
 _T = tuple((-1.0) ** k / (2 * k + 1) for k in range(1, 13))
-_PI2H, _PI2L = _split(_PI_DEC / 2)
 
 
 def atan2(y: float, x: float) -> float:

@@ -1,7 +1,7 @@
 """Compiled kernels (numba) for the NumPy batch paths: when a batch takes them, and the
 calls (:mod:`posekit.core._kernel_source` generates and compiles them from the formulas).
 
-Kernels run only on a NumPy array of float64 or float32 (the Euler angles: float64, as
+Kernels run only on a NumPy array of float64 or float32 (the Euler matrices: float64, as
 NumPy's vectorised float32 trigonometry is as fast) with at least :data:`THRESHOLD` poses,
 and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
 at the first such call. Environment: ``POSEKIT_KERNELS=off`` disables them,
@@ -202,7 +202,7 @@ def euler_angles(
     the other solution (:func:`~posekit.core.euler.zyz_flip`)."""
     check, atol = checks
     at = _rotations(R, check, atol)
-    if at is None or at[0].dtype != DTYPES[0] or type(flip) is not bool:
+    if at is None or type(flip) is not bool:
         return None
     a, tol = at
     from .._checks import unit_factor
