@@ -408,7 +408,9 @@ def test_the_euler_angle_loop_is_vectorised() -> None:
     mod = _kernel_source.load(text)
     R = pk.q2r(_unit(np.random.default_rng(1), 40))
     out = np.empty(3 * len(R))
-    assert mod.ang_ZYZ_s(R.reshape(-1), out, 1e-4, True, 1e-6, False, False, 0, 1, 2, 1.0) == 0
+    assert (
+        mod.ang_ZYZ_s(R.reshape(-1), len(R), out, 1e-4, True, 1e-6, False, False, 0, 1, 2, 1.0) == 0
+    )
     np.testing.assert_allclose(out.reshape(-1, 3), pk.tr2eul(R), atol=1e-13)
     asm = mod.ang_ZYZ_s.inspect_asm(mod.ang_ZYZ_s.signatures[0])
     assert re.search(r"\bv?divpd\b", asm)
@@ -428,14 +430,11 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
     q = _unit(rng, len(R)).astype(dtype)
     mod = _kernels._module(dtype == np.float32)
     for name, args, shape in [
-        ("r2q", (R, 1e-4, True), (4,)),
         ("q2r", (q, 1e-30, 1e30), (3, 3)),
         ("qqmul", (q, q[::-1].copy()), (4,)),
         ("qvmul", (q, R[:, 0, :].copy(), 1e-30, 1e30), (3,)),
         ("angvec", (q[:, 0].copy(), R[:, 0, :].copy(), 1.0, 1e-30, 1e30), (3, 3)),
         ("trexp", (R[:, 0, :] * 3.0, 1e-30, 1e30), (3, 3)),
-        ("trlog_m", (R, 1e-4, True), (3, 3)),
-        ("trlog_v", (R, 1e-4, True), (3,)),
         ("homtrans", (R, R[:, 1, :].copy()), (3,)),
     ]:
         a, b = (np.empty((len(R), *shape), dtype) for _ in range(2))
@@ -446,14 +445,22 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
         np.testing.assert_array_equal(a, b)
     T = np.tile(np.eye(4, dtype=dtype), (len(R), 1, 1))
     T[:, :3, :3] = R
-    for name in ("ang_ZYZ", "ang_XYZ", "ang_YXY"):
-        for x in (R, T):
-            for zero_last, flip in ((False, False), (True, False), (False, True)):
-                params = (1e-4, True, 1e-6, zero_last, flip, 2, 0, 1, 1.0)
-                a, b = (np.empty(3 * len(R), dtype) for _ in range(2))
-                assert getattr(mod, f"{name}_s")(x.reshape(-1), a, *params) == 0
-                assert getattr(mod, f"{name}_p")(x.reshape(-1), b, *params) == 0
-                np.testing.assert_array_equal(a, b)
+    T[:, :3, 3] = R[:, 2, :]
+    n = len(R)
+    blocked = [("r2q", (4,), (4,), (1e-4, True)), ("trlog_v", (3,), (6,), (1e-4, True))]
+    blocked += [("trlog_m", (9,), (16,), (1e-4, True))]
+    blocked += [("tr2angvec", (1, 3), (1, 3), (1e-4, True, 1.0, 1e-30))]
+    for seq in ("ZYZ", "XYZ", "YXY"):
+        for zero_last, flip in ((False, False), (True, False), (False, True)):
+            params = (1e-4, True, 1e-6, zero_last, flip, 2, 0, 1, 1.0)
+            blocked.append((f"ang_{seq}", (3,), (3,), params))
+    for name, sizes3, sizes4, params in blocked:
+        for x, sizes in ((R, sizes3), (T, sizes4)):
+            a, b = ([np.empty(n * k, dtype) for k in sizes] for _ in range(2))
+            assert getattr(mod, f"{name}_s")(x.reshape(-1), n, *a, *params) == 0
+            assert getattr(mod, f"{name}_p")(x.reshape(-1), n, *b, *params) == 0
+            for u, v in zip(a, b, strict=True):
+                np.testing.assert_array_equal(u, v)
 
 
 def test_the_threaded_path_is_taken_and_respects_the_thread_count(rng, monkeypatch) -> None:

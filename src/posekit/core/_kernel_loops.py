@@ -2,9 +2,12 @@
 line, the formulas they call and the compilation are :mod:`posekit.core._kernel_source`'s).
 
 A loop reads pose ``i``'s entries (converted with ``F`` to the kernel's float type), tests
-what the NumPy path would refuse or rescale (then the pose is counted in ``bad`` and
-skipped: the caller runs the NumPy path, which raises its error or handles the case),
-calls one formula and writes the entries. No maths lives here either.
+what the NumPy path would refuse or rescale (then the pose is counted in ``bad``: the
+caller runs the NumPy path, which raises its error or handles the case), calls one formula
+and writes the entries. The loops over rotations (:data:`BLOCKED`) do so in blocks with
+no branch on a value (a counted pose is computed too, its garbage discarded), over flat
+arrays with constant strides: LLVM vectorises them. The others skip a counted pose
+(``continue``). No maths lives here either.
 """
 
 from __future__ import annotations
@@ -43,41 +46,7 @@ MATRIX = """(x, out, f, i0, i1, i2):
     return bad
 """
 
-#: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
-#: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with
-#: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``. With
-#: ``check`` the nine need no test of their own: a NaN or infinite entry makes its
-#: column's squared norm NaN or infinite, which the test refuses. The sums that test the
-#: other entries are pairwise (a chain of nine additions cost as much as Shepperd's method).
-_READ_ROTATION = (
-    """
-        r = """
-    + _reads("a")
-    + """
-        t = 0.0
-        if a.shape[1] == 4:
-            t = """
-    + _tree([f"a[i, {j}, 3]" for j in range(3)] + [f"a[i, 3, {j}]" for j in range(4)])
-    + """
-        if not check:
-            t = t + """
-    + _tree([f"r[{j}]" for j in range(9)])
-    + """
-        if not (t - t == 0.0) or (check and not single_rotation_ok(r, tol)):
-            bad += 1
-            continue"""
-)
-
-#: After :data:`_READ_ROTATION` of a 4x4 ``a``: pose ``i`` counted and skipped if, with
-#: ``check``, its bottom row is not ``(0, 0, 0, 1)`` to ``tol``.
-_BOTTOM = """
-        if check and a.shape[1] == 4:
-            b0, b1, b2, b3 = F(a[i, 3, 0]), F(a[i, 3, 1]), F(a[i, 3, 2]), F(a[i, 3, 3])
-            if not (max(abs(b0), abs(b1), abs(b2), abs(b3 - F(1.0))) <= tol):
-                bad += 1
-                continue"""
-
-#: Poses per block of the blocked loops (:data:`ANGLES`).
+#: Poses per block of the blocked loops (:data:`BLOCKED`).
 BLOCK = 1024
 
 
@@ -92,64 +61,166 @@ def _flagged(call: str, flags: tuple[str, ...], indent: str) -> str:
     return f"{indent}if {flags[0]}:\n{inner}{indent}else:\n{inner}"
 
 
-def _flat_reads(a: str) -> str:
-    """The nine rotation entries of pose i of ``a``, flat (``16 i`` + ... with ``hom``,
-    ``9 i`` + ... without: constant strides once ``hom`` is constant)."""
-    return (
-        "("
-        + ", ".join(
-            f"F({a}[i * w + ({4 * r + c} if hom else {3 * r + c})])"
-            for r in range(3)
-            for c in range(3)
-        )
-        + ")"
-    )
+def _at(k: int | str, hom_k: int | str | None = None) -> str:
+    """``F(a[...])``: entry ``k`` of the flat 3x3 pose i (``hom_k`` of a 4x4 one)."""
+    if hom_k is None:
+        return f"F(a[16 * i + {k}])"
+    return f"F(a[i * stride + ({hom_k} if hom else {k})])"
 
 
-#: The block of a plan's angles (inlined into :data:`ANGLES`): poses ``s`` to ``s + m``
-#: of the flat rotations (or transforms, ``hom``) ``a``, one straight-line loop, which
-#: LLVM vectorises: the test (``nb`` counts the poses that fail; what such a pose gets is
-#: garbage, the caller discards it and runs the NumPy path), the formula, the angles
-#: ``e[i0], e[i1], e[i2]`` times ``g`` (chosen by selects) into the flat ``out``.
-ANGLES_BLOCK = (
-    """(a, out, s, m, tol, check, lock, zero_last, flip, hom, i0, i1, i2, g):
-    w = 16 if hom else 9
-    a, out = a[s * w : (s + m) * w], out[3 * s : 3 * (s + m)]
-    nb = 0
-    for i in range(m):
-        r = """
-    + _flat_reads("a")
-    + """
+#: The start of a blocked loop's pose ``i`` (flat ``a``: 9 or, ``hom``, 16 entries a pose):
+#: ``nb`` counts it if an entry is NaN or infinite or, with ``check``, it is not a rotation
+#: to ``tol``; its nine rotation entries are ``r``. With ``check`` the nine need no test of
+#: their own: a NaN or infinite entry makes its column's squared norm NaN or infinite,
+#: which the test refuses. Pairwise sums test the other entries. No branch on a value.
+_READ_ROTATION = (
+    """
+        r = ("""
+    + ", ".join(_at(3 * r + c, 4 * r + c) for r in range(3) for c in range(3))
+    + """)
         t = F(0.0)
         if hom:
             t = """
-    + _tree([f"F(a[i * 16 + {k}])" for k in (3, 7, 11, 12, 13, 14, 15)])
+    + _tree([_at(k) for k in (3, 7, 11, 12, 13, 14, 15)])
     + """
         t = t if check else t + """
     + _tree([f"r[{j}]" for j in range(9)])
     + """
         ok = (t - t == 0.0) & (single_rotation_ok(r, tol) | (not check))
-        nb += 0 if ok else 1
-        e = PLAN(r, zero_last, lock)
-        if flip:
-            e = zyz_flip(r, e, lock)
-"""
-    + "".join(
-        f"        out[3 * i + {c}] = (e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g\n"
-        for c, k in enumerate(("i0", "i1", "i2"))
-    )
-    + """    return nb
-"""
+        nb += 0 if ok else 1"""
 )
 
-#: The loop of a plan's angles: ``a`` the flat ``(N, 3, 3)`` rotations or ``(N, 4, 4)``
-#: transforms (C order), ``out`` the flat ``(N, 3)`` angles, written in the order
-#: ``i0 i1 i2``, times ``g``. Blocks of :data:`BLOCK` poses, each by :data:`ANGLES_BLOCK`
-#: called with its flags constant.
-ANGLES = (
-    """(a, out, tol, check, lock, zero_last, flip, i0, i1, i2, g):
-    tol, lock, g = F(tol), F(lock), F(g)
-    n = out.shape[0] // 3
+#: After :data:`_READ_ROTATION` of a 4x4 pose: counted if, with ``check``, its bottom row
+#: is not ``(0, 0, 0, 1)`` to ``tol``.
+_BOTTOM = (
+    """
+        if hom:
+            bm = max(abs("""
+    + "), abs(".join(_at(k) for k in (12, 13, 14))
+    + "), abs("
+    + _at(15)
+    + """ - F(1.0)))
+            nb += 1 if check & (not (bm <= tol)) else 0"""
+)
+
+
+def _writes(out: str, stride: int, values: list[str]) -> str:
+    """Assignments of ``values`` to ``out[stride * i + k]``, k = 0, 1, ..."""
+    return "".join(f"\n        {out}[{stride} * i + {k}] = {v}" for k, v in enumerate(values))
+
+
+#: The loops that read rotations (or transforms), in blocks of :data:`BLOCK` poses:
+#: ``name: (params, outputs, flags, body)``. A kernel is ``name(a, n, *params)`` with
+#: ``a`` the flat C-order ``(n, 3, 3)`` or ``(n, 4, 4)`` (``hom``) and flat outputs;
+#: ``outputs`` are the params sliced per block with their entries per pose; ``flags``,
+#: and ``hom``, are made constant per block (:func:`_flagged`). ``body`` follows
+#: :data:`_READ_ROTATION`: straight-line code, which LLVM vectorises (a counted pose's
+#: results are garbage: the caller discards them and runs the NumPy path).
+BLOCKED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]] = {
+    "r2q": (
+        "out, tol, check",
+        (("out", "4"),),
+        (),
+        "\n        q = shepperd_select(r)" + _writes("out", 4, [f"q[{k}]" for k in range(4)]),
+    ),
+    "tr2angvec": (
+        "theta, axis, tol, check, f, lo",
+        (("theta", "1"), ("axis", "3")),
+        (),
+        """
+        w, x, y, z = shepperd_select(r)
+        n2 = x * x + y * y + z * z
+        nb += 1 if (n2 < lo) & ((x != 0.0) | (y != 0.0) | (z != 0.0)) else 0
+        e = quaternion_angvec(w, x, y, z, n2, F(1.0))
+        theta[i] = e[0] / f"""
+        + _writes("axis", 3, ["e[1]", "e[2]", "e[3]"]),
+    ),
+    "trlog_v": (
+        "out, tol, check",
+        (("out", "(6 if hom else 3)"),),
+        (),
+        _BOTTOM
+        + """
+        w, theta = _so3_log(shepperd_select(r))
+        if hom:
+            t = ("""
+        + ", ".join(_at(k) for k in (3, 7, 11))
+        + """)
+            v = _vmul(w, t, F(-0.5), _d(theta))"""
+        + _writes("out", 6, ["v[0]", "v[1]", "v[2]", "w[0]", "w[1]", "w[2]"]).replace(
+            "\n", "\n    "
+        )
+        + """
+        else:"""
+        + _writes("out", 3, ["w[0]", "w[1]", "w[2]"]).replace("\n", "\n    "),
+    ),
+    "trlog_m": (
+        "out, tol, check",
+        (("out", "(16 if hom else 9)"),),
+        (),
+        _BOTTOM
+        + """
+        w, theta = _so3_log(shepperd_select(r))
+        e = skew_entries(w[0], w[1], w[2])
+        if hom:
+            t = ("""
+        + ", ".join(_at(k) for k in (3, 7, 11))
+        + """)
+            v = _vmul(w, t, F(-0.5), _d(theta))"""
+        + _writes(
+            "out",
+            16,
+            [f"e[{j}]" for j in range(3)]
+            + ["v[0]"]
+            + [f"e[{j}]" for j in range(3, 6)]
+            + ["v[1]"]
+            + [f"e[{j}]" for j in range(6, 9)]
+            + ["v[2]"]
+            + ["F(0.0)"] * 4,
+        ).replace("\n", "\n    ")
+        + """
+        else:"""
+        + _writes("out", 9, [f"e[{j}]" for j in range(9)]).replace("\n", "\n    "),
+    ),
+    # a plan's angles (PLAN: its extract), written in the order i0 i1 i2, times g
+    "ang": (
+        "out, tol, check, lock, zero_last, flip, i0, i1, i2, g",
+        (("out", "3"),),
+        ("zero_last", "flip"),
+        """
+        e = PLAN(r, zero_last, lock)
+        if flip:
+            e = zyz_flip(r, e, lock)"""
+        + _writes(
+            "out",
+            3,
+            [
+                f"(e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g"
+                for k in ("i0", "i1", "i2")
+            ],
+        ),
+    ),
+}
+
+
+def blocked(name: str, block: str) -> tuple[str, str]:
+    """The signatures and bodies of the blocked loop ``name`` of :data:`BLOCKED` and of
+    its block (called ``block``; forceinline): the floats of the params converted with
+    ``F``, the blocks threaded with ``prange``."""
+    params, outs, flags, body = BLOCKED[name]
+    floats = [p for p in params.split(", ") if p in ("tol", "lock", "g", "f", "lo")]
+    slices = "".join(f"\n    {o} = {o}[s * {k} : (s + m) * {k}]" for o, k in outs)
+    inner = f"""(a, {params}, s, m, hom):
+    stride = 16 if hom else 9
+    a = a[s * stride : (s + m) * stride]{slices}
+    nb = 0
+    for i in range(m):{_READ_ROTATION}{body}
+    return nb
+"""
+    conv = ", ".join(floats) + " = " + ", ".join(f"F({p})" for p in floats)
+    loop = (
+        f"""(a, n, {params}):
+    {conv}
     hom = a.shape[0] == 16 * n
     bad = 0
     for blk in prange((n + BLOCK - 1) // BLOCK):
@@ -157,15 +228,13 @@ ANGLES = (
         m = min(BLOCK, n - s)
         nb = 0
 """
-    + _flagged(
-        "nb = BLOCK_PLAN(a, out, s, m, tol, check, lock, zero_last, flip, hom, i0, i1, i2, g)",
-        ("zero_last", "flip", "hom"),
-        "        ",
-    )
-    + """        bad += nb
+        + _flagged(f"nb = {block}(a, {params}, s, m, hom)", (*flags, "hom"), "        ")
+        + """        bad += nb
     return bad
 """
-)
+    )
+    return loop, inner
+
 
 #: The loops: signature and body (the ``def name_s`` is added by :func:`source`). Each
 #: returns the number of poses that the NumPy path must see (its checks, its rescaling).
@@ -198,17 +267,6 @@ LOOPS = {
             out[i, j // 4, j % 4] = e[j]
         out[i, 3, 0], out[i, 3, 1], out[i, 3, 2], out[i, 3, 3] = 0.0, 0.0, 0.0, 1.0
     return 0
-""",
-    "r2q": """(a, out, tol, check):
-    tol = F(tol)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + """
-        q = shepperd_select(r)
-        for j in range(4):
-            out[i, j] = q[j]
-    return bad
 """,
     "q2r": """(a, out, lo, hi):
     lo, hi = F(lo), F(hi)
@@ -259,22 +317,6 @@ LOOPS = {
             out[i, 3, 3] = 1.0
     return bad
 """,
-    "tr2angvec": """(a, theta, axis, tol, check, f, lo):
-    tol, f, lo = F(tol), F(f), F(lo)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + """
-        w, x, y, z = shepperd_select(r)
-        n2 = x * x + y * y + z * z
-        if n2 < lo and not (x == 0.0 and y == 0.0 and z == 0.0):
-            bad += 1
-            continue
-        e = quaternion_angvec(w, x, y, z, n2, F(1.0))
-        theta[i] = e[0] / f
-        axis[i, 0], axis[i, 1], axis[i, 2] = e[1], e[2], e[3]
-    return bad
-""",
     "homtrans": """(a, p, out):
     for i in prange(p.shape[0]):
         x, y, z = F(p[i, 0]), F(p[i, 1]), F(p[i, 2])
@@ -313,43 +355,6 @@ LOOPS = {
             e = hom_entries(e, t)
             for j in range(16):
                 out[i, j // 4, j % 4] = e[j]
-    return bad
-""",
-    "trlog_v": """(a, out, tol, check):
-    tol = F(tol)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + _BOTTOM
-    + """
-        w, theta = _so3_log(shepperd_select(r))
-        if a.shape[1] == 4:
-            t = (F(a[i, 0, 3]), F(a[i, 1, 3]), F(a[i, 2, 3]))
-            v = _vmul(w, t, F(-0.5), _d(theta))
-            out[i, 0], out[i, 1], out[i, 2] = v[0], v[1], v[2]
-            out[i, 3], out[i, 4], out[i, 5] = w[0], w[1], w[2]
-        else:
-            out[i, 0], out[i, 1], out[i, 2] = w[0], w[1], w[2]
-    return bad
-""",
-    "trlog_m": """(a, out, tol, check):
-    tol = F(tol)
-    bad = 0
-    for i in prange(a.shape[0]):"""
-    + _READ_ROTATION
-    + _BOTTOM
-    + """
-        w, theta = _so3_log(shepperd_select(r))
-        e = skew_entries(w[0], w[1], w[2])
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-        if a.shape[1] == 4:
-            t = (F(a[i, 0, 3]), F(a[i, 1, 3]), F(a[i, 2, 3]))
-            v = _vmul(w, t, F(-0.5), _d(theta))
-            for j in range(3):
-                out[i, j, 3] = v[j]
-                out[i, 3, j] = 0.0
-            out[i, 3, 3] = 0.0
     return bad
 """,
     "qvmul": """(a, b, out, lo, hi):

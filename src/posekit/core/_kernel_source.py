@@ -7,7 +7,9 @@ argument becomes a module-level namespace of the :class:`~posekit.core._ops.Scal
 functions, also copied; a float literal ``c`` becomes ``F(c)``, so that a float32 kernel
 computes in float32 as NumPy does with Python floats; a returned list becomes a tuple; a
 comprehension of known length becomes a tuple display; ``and``/``or`` of comparisons
-become ``&``/``|``), then appends a loop over the poses
+become ``&``/``|``; a call of ``math.atan2`` or ``math.hypot``, and the ScalarOps ones,
+becomes one of :mod:`posekit.core._kernel_math`'s vectorisable functions; every copy is
+``forceinline``), then appends a loop over the poses
 (:mod:`posekit.core._kernel_loops`: reads, one formula call, writes, a count of the poses
 the validated path must see). The module is written to a file named by the hash
 of its text, imported, and its loops compiled by numba with ``cache=True``: a changed
@@ -20,7 +22,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from ._kernel_loops import ANGLES, ANGLES_BLOCK, BLOCK, LOOPS, MATRIX
+from ._kernel_loops import BLOCK, BLOCKED, LOOPS, MATRIX, blocked
 
 
 def load(text: str) -> Any:
@@ -134,17 +136,19 @@ def source(float_type: str) -> str:
         *(f"{k} = {_const(v)}" for k, v in sorted(consts.items())),
     ]
     bodies = dict(LOOPS)
+    blocks = []
+    for name in BLOCKED:
+        for seq in plans() if name == "ang" else ("",):
+            loop, inner = blocked(name, f"{name}_block{seq and '_'}{seq}")
+            bodies[f"{name}{seq and '_'}{seq}"] = loop
+            body = inner.replace("PLAN", f"extract_{seq}")
+            blocks.append(f"@{_INLINE}\ndef {name}_block{seq and '_'}{seq}{body}")
     for seq in plans():
         bodies[f"mat_{seq}"] = MATRIX.replace("PLAN", f"matrix_{seq}")
-        bodies[f"ang_{seq}"] = ANGLES.replace("BLOCK_PLAN", f"ang_block_{seq}")
     loops = [
         f'@njit(cache=True, error_model="numpy"{par})\ndef {name}_{s}{body}'
         for name, body in bodies.items()
         for s, par in (("s", ""), ("p", ", parallel=True"))
-    ]
-    blocks = [
-        f"@{_INLINE}\ndef ang_block_{seq}" + ANGLES_BLOCK.replace("PLAN", f"extract_{seq}")
-        for seq in plans()
     ]
     return "\n\n\n".join(["\n".join(head), *done.values(), *blocks, *loops]) + "\n"
 

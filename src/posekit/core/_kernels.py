@@ -84,6 +84,12 @@ def _flat(x: object, trailing: tuple[int, ...]) -> Any:
     return x.reshape(n, *trailing) if wanted(n) else None
 
 
+def _flat_c(a: Any) -> Any:
+    """The batch ``a`` as one flat C-order array (a view where it can be): the blocked
+    kernels read it with constant strides."""
+    return np.ascontiguousarray(a).reshape(-1)
+
+
 def _rotations(R: object, check: object, atol: object) -> Any:
     """A batch of rotations or transforms for a kernel that reads rotations: ``R`` flat as
     ``(N, 3, 3)`` or ``(N, 4, 4)`` and the tolerance of the check, or None (a form, an
@@ -107,8 +113,8 @@ def r2q(R: object, check: object, atol: object) -> Any:
     if at is None:
         return None
     a, tol = at
-    out = np.empty((len(a), 4), a.dtype)
-    if run("r2q", len(a), a, out, tol, check):
+    out = np.empty(len(a) * 4, a.dtype)
+    if run("r2q", len(a), _flat_c(a), len(a), out, tol, check):
         return None
     return out.reshape(*R.shape[:-2], 4)  # type: ignore[attr-defined]
 
@@ -213,8 +219,7 @@ def euler_angles(
     except (TypeError, ValueError):
         return None
     out = np.empty(len(a) * 3, a.dtype)
-    flat = np.ascontiguousarray(a).reshape(-1)
-    args = (flat, out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
+    args = (_flat_c(a), len(a), out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
     if run(f"ang_{_seq(p)}", len(a), *args):
         return None
     return out.reshape(*R.shape[:-2], 3)  # type: ignore[attr-defined]
@@ -286,8 +291,9 @@ def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
         f = unit_factor(unit)
     except (TypeError, ValueError):
         return None
-    theta, axis = np.empty(len(a), a.dtype), np.empty((len(a), 3), a.dtype)
-    if run("tr2angvec", len(a), a, theta, axis, tol, check, f, _SAFE[a.dtype][0]):
+    theta, axis = np.empty(len(a), a.dtype), np.empty(len(a) * 3, a.dtype)
+    args = (_flat_c(a), len(a), theta, axis, tol, check, f, _SAFE[a.dtype][0])
+    if run("tr2angvec", len(a), *args):
         return None
     batch = R.shape[:-2]  # type: ignore[attr-defined]
     return theta.reshape(batch), axis.reshape(*batch, 3)
@@ -338,8 +344,8 @@ def trlog(T: object, twist: object, check: object, atol: object) -> Any:
     a, tol = at
     n = a.shape[-1]
     shape = ((3,) if n == 3 else (6,)) if twist else (n, n)
-    out = np.empty((len(a), *shape), a.dtype)
-    if run("trlog_v" if twist else "trlog_m", len(a), a, out, tol, check):
+    out = np.empty(len(a) * math.prod(shape), a.dtype)
+    if run("trlog_v" if twist else "trlog_m", len(a), _flat_c(a), len(a), out, tol, check):
         return None
     return out.reshape(*T.shape[:-2], *shape)
 
