@@ -165,6 +165,8 @@ def test_euler_angle_kernels_take_float32(rng, monkeypatch) -> None:
     assert _kernels.euler_angles(zyz, f32, False, (0, 1, 2), "rad", (True, None)) is not None
     assert _kernels.euler_matrix(zyz, (f32[:, 0],), "rad", (0, 1, 2)) is None
     assert pk.tr2eul(f32).dtype == np.float32
+    xyz = pk.core.euler.plan("XYZ")[0]  # flip: ZYZ's kernel only (the NumPy path else)
+    assert _kernels.euler_angles(xyz, R, False, (0, 1, 2), "rad", (True, None), True) is None
 
 
 @pytest.mark.parametrize("dtype", DTYPES)

@@ -109,6 +109,14 @@ def _writes(out: str, stride: int, values: list[str]) -> str:
     return "".join(f"\n        {out}[{stride} * i + {k}] = {v}" for k, v in enumerate(values))
 
 
+_ANGLES_PARAMS = "out, tol, check, lock, zero_last, flip, i0, i1, i2, g"
+_ANGLES_WRITE = _writes(
+    "out",
+    3,
+    [f"(e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g" for k in ("i0", "i1", "i2")],
+)
+_ANGLES_BODY = "\n        e = PLAN(r, zero_last, lock)" + _ANGLES_WRITE
+
 #: The loops that read rotations (or transforms), in blocks of :data:`BLOCK` poses:
 #: ``name: (params, outputs, flags, body)``. A kernel is ``name(a, n, *params)`` with
 #: ``a`` the flat C-order ``(n, 3, 3)`` or ``(n, 4, 4)`` (``hom``) and flat outputs;
@@ -182,22 +190,16 @@ BLOCKED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]
         else:"""
         + _writes("out", 9, [f"e[{j}]" for j in range(9)]).replace("\n", "\n    "),
     ),
-    # a plan's angles (PLAN: its extract), written in the order i0 i1 i2, times g
-    "ang": (
-        "out, tol, check, lock, zero_last, flip, i0, i1, i2, g",
+    # a plan's angles (PLAN: its extract), written in the order i0 i1 i2, times g; flip
+    # (zyz_flip) only in ZYZ's (the one plan that takes it: fewer loops to compile)
+    "ang": (_ANGLES_PARAMS, (("out", "3"),), ("zero_last",), _ANGLES_BODY),
+    "ang_ZYZ": (
+        _ANGLES_PARAMS,
         (("out", "3"),),
         ("zero_last", "flip"),
-        """
-        e = PLAN(r, zero_last, lock)
-        if flip:
-            e = zyz_flip(r, e, lock)"""
-        + _writes(
-            "out",
-            3,
-            [
-                f"(e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g"
-                for k in ("i0", "i1", "i2")
-            ],
+        _ANGLES_BODY.replace(
+            _ANGLES_WRITE,
+            "\n        if flip:\n            e = zyz_flip(r, e, lock)" + _ANGLES_WRITE,
         ),
     ),
 }

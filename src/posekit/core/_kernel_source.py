@@ -137,12 +137,13 @@ def source(float_type: str) -> str:
     ]
     bodies = dict(LOOPS)
     blocks = []
-    for name in BLOCKED:
-        for seq in plans() if name == "ang" else ("",):
-            loop, inner = blocked(name, f"{name}_block{seq and '_'}{seq}")
-            bodies[f"{name}{seq and '_'}{seq}"] = loop
-            body = inner.replace("PLAN", f"extract_{seq}")
-            blocks.append(f"@{_INLINE}\ndef {name}_block{seq and '_'}{seq}{body}")
+    names = [k for k in BLOCKED if not k.startswith("ang")] + [f"ang_{seq}" for seq in plans()]
+    for name in names:
+        spec = name if name in BLOCKED or not name.startswith("ang") else "ang"
+        loop, inner = blocked(spec, f"{name}_block")
+        bodies[name] = loop
+        body = inner.replace("PLAN", f"extract_{name[4:]}")
+        blocks.append(f"@{_INLINE}\ndef {name}_block{body}")
     for seq in plans():
         bodies[f"mat_{seq}"] = MATRIX.replace("PLAN", f"matrix_{seq}")
     loops = [

@@ -208,7 +208,7 @@ def euler_angles(
     the other solution (:func:`~posekit.core.euler.zyz_flip`)."""
     check, atol = checks
     at = _rotations(R, check, atol)
-    if at is None or type(flip) is not bool:
+    if at is None or type(flip) is not bool or (flip and _seq(p) != "ZYZ"):
         return None
     a, tol = at
     from .._checks import unit_factor
