@@ -79,8 +79,10 @@ def atan2(y: float, x: float) -> float:
     result carries one final rounding (0.5 ulp) plus ``2ε |u|``. For ``k = 0`` that is
     ``0.5 ulp(u) <= 1 ulp`` of the result; for ``k >= 1`` ``|u| / atan(t) <= 0.33``
     (at ``t = 3/16`` and ``3/8``), ``<= 0.5 ulp``; the constant offset ``B`` only makes the
-    result larger. Hence < 1.5 ulp (+ 2^-60 relative); measured (tests/test_kernel_math.py)
-    about 1 ulp. Inputs below 2^-100 or above 2^100 are first scaled by 2^60 or 2^-60
+    result larger. Hence < 1.5 ulp (+ 2^-60 relative); measured (tests/test_kernel_math.py,
+    10^6 random and 2176 adversarial inputs): at most 1 ulp from ``math.atan2`` (2.6% of
+    random inputs 1 ulp apart), in float64 and float32. Inputs below 2^-100 or above
+    2^100 are first scaled by 2^60 or 2^-60
     (exact; it keeps ``hi / 4`` and ``hi + c lo`` away from underflow and overflow).
 
     Examples
@@ -128,8 +130,9 @@ def hypot(x: float, y: float) -> float:
     by a power of two where the squares would overflow or underflow.
 
     Error: the squares and their sum round (relative ``2ε`` at most, ``ε = 2^-53``), the
-    square root halves that (``ε``) and rounds once more: < 1.5 ulp, measured about 1 ulp
-    (tests/test_kernel_math.py). The scale (2^∓86 beyond 2^±40, 2^∓600 beyond 2^±500: the
+    square root halves that (``ε``) and rounds once more: < 1.5 ulp; measured at most 1 ulp
+    from ``math.hypot`` (tests/test_kernel_math.py; 9% of random inputs 1 ulp apart).
+    The scale (2^∓86 beyond 2^±40, 2^∓600 beyond 2^±500: the
     last exist in float64 only and are never chosen in float32) is exact.
 
     Examples
