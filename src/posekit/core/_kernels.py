@@ -1,7 +1,7 @@
 """Compiled kernels (numba) for the NumPy batch paths: when a batch takes them, and the
 calls (:mod:`posekit.core._kernel_source` generates and compiles them from the formulas).
 
-Kernels run only on a NumPy array of float64 or float32 (the Euler angles: float64, as
+Kernels run only on a NumPy array of float64 or float32 (the Euler matrices: float64, as
 NumPy's vectorised float32 trigonometry is as fast) with at least :data:`THRESHOLD` poses,
 and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
 at the first such call. Environment: ``POSEKIT_KERNELS=off`` disables them,
@@ -84,6 +84,12 @@ def _flat(x: object, trailing: tuple[int, ...]) -> Any:
     return x.reshape(n, *trailing) if wanted(n) else None
 
 
+def _flat_c(a: Any) -> Any:
+    """The batch ``a`` as one flat C-order array (a view where it can be): the blocked
+    kernels read it with constant strides."""
+    return np.ascontiguousarray(a).reshape(-1)
+
+
 def _rotations(R: object, check: object, atol: object) -> Any:
     """A batch of rotations or transforms for a kernel that reads rotations: ``R`` flat as
     ``(N, 3, 3)`` or ``(N, 4, 4)`` and the tolerance of the check, or None (a form, an
@@ -107,8 +113,8 @@ def r2q(R: object, check: object, atol: object) -> Any:
     if at is None:
         return None
     a, tol = at
-    out = np.empty((len(a), 4), a.dtype)
-    if run("r2q", len(a), a, out, tol, check):
+    out = np.empty(len(a) * 4, a.dtype)
+    if run("r2q", len(a), _flat_c(a), len(a), out, tol, check):
         return None
     return out.reshape(*R.shape[:-2], 4)  # type: ignore[attr-defined]
 
@@ -202,7 +208,7 @@ def euler_angles(
     the other solution (:func:`~posekit.core.euler.zyz_flip`)."""
     check, atol = checks
     at = _rotations(R, check, atol)
-    if at is None or at[0].dtype != DTYPES[0] or type(flip) is not bool:
+    if at is None or type(flip) is not bool or (flip and _seq(p) != "ZYZ"):
         return None
     a, tol = at
     from .._checks import unit_factor
@@ -212,8 +218,8 @@ def euler_angles(
         g = 1.0 / unit_factor(unit)
     except (TypeError, ValueError):
         return None
-    out = np.empty((len(a), 3), a.dtype)
-    args = (a, out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
+    out = np.empty(len(a) * 3, a.dtype)
+    args = (_flat_c(a), len(a), out, tol, check, lock_tol(a.dtype), zero_last, flip, *order, g)
     if run(f"ang_{_seq(p)}", len(a), *args):
         return None
     return out.reshape(*R.shape[:-2], 3)  # type: ignore[attr-defined]
@@ -285,8 +291,9 @@ def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
         f = unit_factor(unit)
     except (TypeError, ValueError):
         return None
-    theta, axis = np.empty(len(a), a.dtype), np.empty((len(a), 3), a.dtype)
-    if run("tr2angvec", len(a), a, theta, axis, tol, check, f, _SAFE[a.dtype][0]):
+    theta, axis = np.empty(len(a), a.dtype), np.empty(len(a) * 3, a.dtype)
+    args = (_flat_c(a), len(a), theta, axis, tol, check, f, _SAFE[a.dtype][0])
+    if run("tr2angvec", len(a), *args):
         return None
     batch = R.shape[:-2]  # type: ignore[attr-defined]
     return theta.reshape(batch), axis.reshape(*batch, 3)
@@ -337,8 +344,8 @@ def trlog(T: object, twist: object, check: object, atol: object) -> Any:
     a, tol = at
     n = a.shape[-1]
     shape = ((3,) if n == 3 else (6,)) if twist else (n, n)
-    out = np.empty((len(a), *shape), a.dtype)
-    if run("trlog_v" if twist else "trlog_m", len(a), a, out, tol, check):
+    out = np.empty(len(a) * math.prod(shape), a.dtype)
+    if run("trlog_v" if twist else "trlog_m", len(a), _flat_c(a), len(a), out, tol, check):
         return None
     return out.reshape(*T.shape[:-2], *shape)
 
