@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import posekit as pk
-from posekit.core import _kernel_source, _kernels
+from posekit.core import _kernel_loops, _kernel_math, _kernel_source, _kernels
 from strategies import SEQUENCES, SPECIAL_ANGLES, half_turn, lock_middles, rodrigues
 
 numba = pytest.importorskip("numba")
@@ -110,15 +110,94 @@ def test_euler_sequences(rng, monkeypatch, seq) -> None:
 
 
 def test_euler_kernels_are_for_float64(rng, monkeypatch) -> None:
-    """On float32, NumPy's vectorised trigonometry is as fast: the NumPy path runs."""
+    """On float32, NumPy's vectorised trigonometry is as fast: the NumPy path runs (the
+    angles; the matrices' vectorised kernel is faster, and runs)."""
     monkeypatch.setenv("POSEKIT_KERNELS", "always")
     R = pk.q2r(_unit(rng, 50))
     zyz = pk.core.euler.ZYZ
     assert _kernels.euler_angles(zyz, R, False, (0, 1, 2), "rad", (True, None)) is not None
     f32 = R.astype(np.float32)
     assert _kernels.euler_angles(zyz, f32, False, (0, 1, 2), "rad", (True, None)) is None
-    assert _kernels.euler_matrix(zyz, (f32[:, 0],), "rad", (0, 1, 2)) is None
+    assert _kernels.euler_matrix(zyz, (f32[:, 0],), "rad", (0, 1, 2)).dtype == np.float32
     assert pk.tr2eul(f32).dtype == np.float32
+
+
+@pytest.mark.parametrize("seq", SEQUENCES)
+def test_euler_matrices_float32_and_degrees(rng, monkeypatch, seq) -> None:
+    a = lock_angles(rng, seq)
+    for dtype in DTYPES:
+        x = a.astype(dtype)
+        assert_ulps(*both(monkeypatch, pk.euler2r, seq, x), 4)
+        assert_ulps(*both(monkeypatch, pk.euler2r, seq, np.degrees(x), unit="deg"), 4)
+
+
+@pytest.mark.parametrize(
+    "n", [1, 5, _kernel_loops.BLOCK - 1, _kernel_loops.BLOCK, 3 * _kernel_loops.BLOCK + 7]
+)
+def test_euler_matrices_of_any_batch_length(rng, monkeypatch, n) -> None:
+    """The matrix kernel runs in blocks: a batch shorter than one, or not a multiple."""
+    a = rng.uniform(-10.0, 10.0, (n, 3))
+    for dtype in DTYPES:
+        monkeypatch.setenv("POSEKIT_KERNELS", "always")
+        x = a.astype(dtype)
+        assert _kernels.euler_matrix(pk.core.euler.ZYZ, (x,), "rad", (0, 1, 2)).dtype == dtype
+        R, want = both(monkeypatch, pk.eul2r, a.astype(dtype))
+        assert_ulps(R, want, 4)
+        assert R.shape == (n, 3, 3)
+        assert_ulps(*both(monkeypatch, pk.rpy2r, a.astype(dtype).reshape(1, n, 3)), 4)
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_euler_transforms_take_the_matrix_kernel(rng, monkeypatch, dtype) -> None:
+    """eul2tr, euler2tr and rpy2tr: the matrix kernel's rotation (bit for bit), no
+    translation, bottom row (0, 0, 0, 1)."""
+    a = rng.uniform(-4.0, 4.0, (2, 700, 3)).astype(dtype)
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    k = _kernels.euler_matrix(pk.core.euler.ZYZ, (a,), "rad", (0, 1, 2), True)
+    assert k.shape == (2, 700, 4, 4)
+    for tr, r in [
+        (pk.eul2tr, pk.eul2r),
+        (lambda x: pk.euler2tr("YXZ", x, unit="deg"), lambda x: pk.euler2r("YXZ", x, unit="deg")),
+        (lambda x: pk.rpy2tr(x, order="zyx"), lambda x: pk.rpy2r(x, order="zyx")),
+    ]:
+        T, want = both(monkeypatch, tr, a)
+        assert_ulps(T, want, 4)
+        monkeypatch.setenv("POSEKIT_KERNELS", "always")
+        np.testing.assert_array_equal(T[..., :3, :3], r(a))
+        np.testing.assert_array_equal(T[..., 3, :], np.broadcast_to([0, 0, 0, 1], (2, 700, 4)))
+        np.testing.assert_array_equal(T[..., :3, 3], 0.0)
+
+
+def test_angles_beyond_the_kernels_sine_take_the_numpy_path(rng, monkeypatch) -> None:
+    """An angle beyond LIMIT (the range of the kernels' sine and cosine) is a bad pose: the
+    whole batch runs on the NumPy path (libm), bit for bit; up to LIMIT the kernel runs."""
+    limit = _kernel_math.LIMIT
+    mod = _kernels._module(False)
+    a = rng.uniform(-np.pi, np.pi, (600, 3))
+    for big in (np.nextafter(limit, np.inf), -3e6, 1e300):
+        x = a.copy()
+        x[400, 1] = big
+        assert mod.mat_ZYZ_s(x, np.empty((600, 3, 3)), 1.0, 0, 1, 2) == 1
+        got, want = both(monkeypatch, pk.eul2r, x)
+        np.testing.assert_array_equal(got, want)
+        got, want = both(monkeypatch, pk.rpy2r, x, order="zyx")
+        np.testing.assert_array_equal(got, want)
+    x = a.copy()
+    x[400] = (limit, -limit, limit)
+    assert mod.mat_ZYZ_s(x, np.empty((600, 3, 3)), 1.0, 0, 1, 2) == 0
+    assert mod.mat_ZYZ_s(x, np.empty((600, 3, 3)), 1.001, 0, 1, 2) == 1  # the unit's factor
+    assert_ulps(*both(monkeypatch, pk.eul2r, x), 4)
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_non_finite_angles_are_the_numpy_paths_error(rng, monkeypatch, value) -> None:
+    x = rng.uniform(-np.pi, np.pi, (3, 300, 3))
+    x[2, 250, 1] = value
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    for f in (pk.eul2r, pk.rpy2r, lambda a: pk.euler2r("XZX", a, unit="deg")):
+        for dtype in DTYPES:
+            with pytest.raises(ValueError, match=r"angles: expected finite.*\(2, 250, 1\)"):
+                f(x.astype(dtype))
 
 
 def test_zyz_and_rpy(rng, monkeypatch) -> None:
@@ -376,6 +455,8 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
         ("trlog_m", (R, 1e-4, True), (3, 3)),
         ("trlog_v", (R, 1e-4, True), (3,)),
         ("homtrans", (R, R[:, 1, :].copy()), (3,)),
+        ("mat_ZYZ", (R[:, 0, :] * 3.0, 1.0, 0, 1, 2), (3, 3)),
+        ("mat_ZYX", (R[:, 1, :] * 100.0, np.pi / 180, 2, 1, 0), (3, 3)),
     ]:
         a, b = (np.empty((len(R), *shape), dtype) for _ in range(2))
         inputs = [x for x in args if isinstance(x, np.ndarray)]
@@ -418,7 +499,13 @@ def test_generated_source_follows_the_formulas(monkeypatch) -> None:
 
     monkeypatch.setattr(quaternions, "_hamilton", _hamilton)
     assert _kernel_source.source("float") != text
-    assert "F = np.float32" in _kernel_source.source("np.float32")
+    f32 = _kernel_source.source("np.float32")
+    assert "F = np.float32" in f32
+    # the elementary functions compute in float64 also in a float32 kernel
+    assert "_PIO2_1 = 1.5707963267341256\n" in f32
+    assert "    w = 1.0 - hz\n" in f32
+    assert "@njit(inline='always')\ndef sincos(x):" in f32
+    assert "@njit(inline='always')\ndef matrix_ZYZ(a, b, c):" in f32
 
 
 def test_import_posekit_does_not_import_numba() -> None:

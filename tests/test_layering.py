@@ -38,6 +38,7 @@ LAYERS = {
     "checks": ["_checks", "_checks.poses"],
     "ops": [
         "core",
+        "core._kernel_math",
         "core._kernel_loops",
         "core._kernel_source",
         "core._kernels",

@@ -28,20 +28,55 @@ def _tree(terms: list[str]) -> str:
     return terms[0]
 
 
-#: The loop of a plan's matrix: angles ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
+#: Poses per block of :data:`MATRIX` (the buffers of a block stay in the L1 cache).
+BLOCK = 256
+
+#: The loop of a plan's matrix (``out`` 3x3, or 4x4 with no translation): angles
+#: ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
+#: Vectorised: per block of :data:`BLOCK` poses the angles are read into ``u`` ``(3, B)``,
+#: :data:`MATRIX_BLOCK` writes the entries into ``w`` ``(9, B)``, and ``w`` is written
+#: back transposed.
 MATRIX = """(x, out, f, i0, i1, i2):
     f = F(f)
+    n = x.shape[0]
     bad = 0
-    for i in prange(x.shape[0]):
-        a, b, c = F(x[i, i0]) * f, F(x[i, i1]) * f, F(x[i, i2]) * f
-        if not (a + b + c - (a + b + c) == 0.0):
-            bad += 1
-            continue
-        e = PLAN(a, b, c)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        lo = blk * BLOCK
+        m = min(BLOCK, n - lo)
+        u = np.empty((3, BLOCK), out.dtype)
+        w = np.empty((9, BLOCK), out.dtype)
+        for j in range(m):
+            u[0, j] = F(x[lo + j, i0]) * f
+            u[1, j] = F(x[lo + j, i1]) * f
+            u[2, j] = F(x[lo + j, i2]) * f
+        bad += BLOCKFN(u, w, m)
+        for j in range(m):
+            for k in range(9):
+                out[lo + j, k // 3, k % 3] = w[k, j]
+            if out.shape[1] == 4:
+                for k in range(3):
+                    out[lo + j, k, 3] = out[lo + j, 3, k] = 0.0
+                out[lo + j, 3, 3] = 1.0
     return bad
 """
+
+#: The inner loop of :data:`MATRIX` (one function for its serial and threaded loops:
+#: compiled once): a straight-line loop over contiguous rows (no ``continue``; sine and
+#: cosine of :mod:`posekit.core._kernel_math`) that LLVM vectorises. A pose with an angle
+#: not finite or beyond ``LIMIT`` is counted (its entries are garbage: the caller then
+#: runs the NumPy path).
+MATRIX_BLOCK = (
+    """(u, w, m):
+    bad = 0
+    for j in range(m):
+        a, b, c = u[0, j], u[1, j], u[2, j]
+        bad += not ((abs(a) <= LIMIT) & (abs(b) <= LIMIT) & (abs(c) <= LIMIT))
+        e = PLAN(a, b, c)
+"""
+    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
+    + """    return bad
+"""
+)
 
 #: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
 #: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with

@@ -170,11 +170,13 @@ def _seq(p: Any) -> str:
     return str(names[p.read, p.third, p.proper])
 
 
-def euler_matrix(p: Any, args: tuple[object, ...], unit: object, order: tuple[int, ...]) -> Any:
+def euler_matrix(
+    p: Any, args: tuple[object, ...], unit: object, order: tuple[int, ...], hom: bool = False
+) -> Any:
     """``p.matrix`` of the angles ``args`` (one ``(..., 3)`` array, taken in ``order``) in
-    ``unit`` by the kernel, as ``(..., 3, 3)``, or None."""
+    ``unit`` by the kernel, as ``(..., 3, 3)`` (``hom``: ``(..., 4, 4)``), or None."""
     a = _flat(args[0], (3,)) if len(args) == 1 else None
-    if a is None or a.dtype != DTYPES[0]:  # float32: NumPy's vectorised trigonometry
+    if a is None:
         return None
     from .._checks import unit_factor
 
@@ -182,10 +184,11 @@ def euler_matrix(p: Any, args: tuple[object, ...], unit: object, order: tuple[in
         f = unit_factor(unit)
     except ValueError:
         return None
-    out = np.empty((len(a), 3, 3), a.dtype)
+    n = 4 if hom else 3
+    out = np.empty((len(a), n, n), a.dtype)
     if run(f"mat_{_seq(p)}", len(a), a, out, f, *order):
         return None
-    return out.reshape(*args[0].shape[:-1], 3, 3)  # type: ignore[attr-defined]
+    return out.reshape(*args[0].shape[:-1], n, n)  # type: ignore[attr-defined]
 
 
 def euler_angles(

@@ -362,7 +362,7 @@ def single_matrix(entries_of: Any, a: Any, b: Any, c: Any) -> FloatArray:
 
 
 def _eul(args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
-    k = None if hom else _kernels.euler_matrix(ZYZ, args, unit, (0, 1, 2))
+    k = _kernels.euler_matrix(ZYZ, args, unit, (0, 1, 2), hom)
     if k is not None:
         return k
     a, b, c, batch, dtype, xp = angles_in(args, unit, ("phi", "theta", "psi"))
@@ -519,7 +519,7 @@ def zyz_flip(r: Any, abc: tuple[Any, Any, Any], tol: float, xp: Ops) -> tuple[An
 
 def _euler(seq: str, args: tuple[object, ...], unit: str, hom: bool) -> FloatArray:
     p, reverse = plan(check_seq(seq))
-    k = None if hom else _kernels.euler_matrix(p, args, unit, (2, 1, 0) if reverse else (0, 1, 2))
+    k = _kernels.euler_matrix(p, args, unit, (2, 1, 0) if reverse else (0, 1, 2), hom)
     if k is not None:
         return k
     a, b, c, batch, dtype, xp = angles_in(args, unit, ("a", "b", "c"))

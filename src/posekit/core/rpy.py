@@ -48,10 +48,11 @@ _ZYX = plan("ZYX")[0]
 
 def _rpy(args: tuple[object, ...], order: str, unit: str, hom: bool) -> FloatArray:
     xyz = order_choice(order)
-    if not hom:
-        k = _kernels.euler_matrix(XYZ if xyz else _ZYX, args, unit, (0, 1, 2) if xyz else (2, 1, 0))
-        if k is not None:
-            return k
+    k = _kernels.euler_matrix(
+        XYZ if xyz else _ZYX, args, unit, (0, 1, 2) if xyz else (2, 1, 0), hom
+    )
+    if k is not None:
+        return k
     r, p, y, batch, dtype, xp = angles_in(args, unit, ("roll", "pitch", "yaw"))
     e = XYZ.matrix(r, p, y, xp) if xyz else _ZYX.matrix(y, p, r, xp)
     return matrix_out(e, batch, dtype, hom)
