@@ -135,7 +135,8 @@ def test_euler_matrices_float32_and_degrees(rng, monkeypatch, seq) -> None:
     "n", [1, 5, _kernel_loops.BLOCK - 1, _kernel_loops.BLOCK, 3 * _kernel_loops.BLOCK + 7]
 )
 def test_euler_matrices_of_any_batch_length(rng, monkeypatch, n) -> None:
-    """The matrix kernel runs in blocks: a batch shorter than one, or not a multiple."""
+    """The matrix (and angvec) kernels run in blocks: a batch shorter than one, or not a
+    multiple."""
     a = rng.uniform(-10.0, 10.0, (n, 3))
     for dtype in DTYPES:
         monkeypatch.setenv("POSEKIT_KERNELS", "always")
@@ -145,6 +146,7 @@ def test_euler_matrices_of_any_batch_length(rng, monkeypatch, n) -> None:
         assert_ulps(R, want, 4)
         assert R.shape == (n, 3, 3)
         assert_ulps(*both(monkeypatch, pk.rpy2r, a.astype(dtype).reshape(1, n, 3)), 4)
+        assert_ulps(*both(monkeypatch, pk.angvec2tr, x[:, 0].copy(), x), 4)
 
 
 @pytest.mark.parametrize("dtype", DTYPES)
@@ -170,7 +172,8 @@ def test_euler_transforms_take_the_matrix_kernel(rng, monkeypatch, dtype) -> Non
 
 def test_angles_beyond_the_kernels_sine_take_the_numpy_path(rng, monkeypatch) -> None:
     """An angle beyond LIMIT (the range of the kernels' sine and cosine) is a bad pose: the
-    whole batch runs on the NumPy path (libm), bit for bit; up to LIMIT the kernel runs."""
+    whole batch runs on the NumPy path (libm), bit for bit; up to LIMIT the kernel runs.
+    The Euler matrices and angvec2r (trexp keeps libm's sine)."""
     limit = _kernel_math.LIMIT
     mod = _kernels._module(False)
     a = rng.uniform(-np.pi, np.pi, (600, 3))
@@ -181,6 +184,9 @@ def test_angles_beyond_the_kernels_sine_take_the_numpy_path(rng, monkeypatch) ->
         got, want = both(monkeypatch, pk.eul2r, x)
         np.testing.assert_array_equal(got, want)
         got, want = both(monkeypatch, pk.rpy2r, x, order="zyx")
+        np.testing.assert_array_equal(got, want)
+        assert mod.angvec_s(x[:, 1].copy(), x, np.empty((600, 3, 3)), 1.0, 1e-30, 1e30) == 1
+        got, want = both(monkeypatch, pk.angvec2r, x[:, 1].copy(), x)
         np.testing.assert_array_equal(got, want)
     x = a.copy()
     x[400] = (limit, -limit, limit)

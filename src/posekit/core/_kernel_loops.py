@@ -78,6 +78,25 @@ MATRIX_BLOCK = (
 """
 )
 
+#: The inner loops of blocked loops (as :data:`MATRIX_BLOCK`), each compiled once: name
+#: and body. ``angvec_b``: the angle and axis ``u`` ``(4, B)`` to the entries ``w``; a
+#: pose whose squared norm is outside ``[lo, hi]`` (the zero axis with angle 0 counts as
+#: 1) or whose angle is not finite or beyond ``LIMIT`` is counted.
+INNER = {
+    "angvec_b": """(u, w, m, lo, hi):
+    bad = 0
+    for j in range(m):
+        t, x, y, z = u[0, j], u[1, j], u[2, j], u[3, j]
+        n2 = x * x + y * y + z * z
+        n2 = F(1.0) if (x == 0.0) & (y == 0.0) & (z == 0.0) & (t == 0.0) else n2
+        bad += not ((lo <= n2) & (n2 <= hi) & (abs(t) <= LIMIT))
+        e = rodrigues_axis(t, x, y, z, n2)
+"""
+    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
+    + """    return bad
+""",
+}
+
 #: The start of a loop over the matrices ``a`` (3x3 or 4x4) that reads a rotation: pose
 #: ``i`` counted in ``bad`` and skipped if any entry is NaN or infinite or, with
 #: ``check``, it is not a rotation to ``tol``; else its nine entries are ``r``. With
@@ -201,23 +220,24 @@ LOOPS = {
 """,
     "angvec": """(th, v, out, f, lo, hi):
     f, lo, hi = F(f), F(lo), F(hi)
+    n = v.shape[0]
     bad = 0
-    for i in prange(v.shape[0]):
-        t = F(th[i]) * f
-        x, y, z = F(v[i, 0]), F(v[i, 1]), F(v[i, 2])
-        n2 = x * x + y * y + z * z
-        if x == 0.0 and y == 0.0 and z == 0.0 and t == 0.0:
-            n2 = F(1.0)
-        if not (lo <= n2 <= hi) or not (t - t == 0.0):
-            bad += 1
-            continue
-        e = rodrigues_axis(t, x, y, z, n2)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-        if out.shape[1] == 4:
-            for j in range(3):
-                out[i, j, 3] = out[i, 3, j] = 0.0
-            out[i, 3, 3] = 1.0
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        s = blk * BLOCK
+        m = min(BLOCK, n - s)
+        u = np.empty((4, BLOCK), out.dtype)
+        w = np.empty((9, BLOCK), out.dtype)
+        for j in range(m):
+            u[0, j] = F(th[s + j]) * f
+            u[1, j], u[2, j], u[3, j] = F(v[s + j, 0]), F(v[s + j, 1]), F(v[s + j, 2])
+        bad += angvec_b(u, w, m, lo, hi)
+        for j in range(m):
+            for k in range(9):
+                out[s + j, k // 3, k % 3] = w[k, j]
+            if out.shape[1] == 4:
+                for k in range(3):
+                    out[s + j, k, 3] = out[s + j, 3, k] = 0.0
+                out[s + j, 3, 3] = 1.0
     return bad
 """,
     "tr2angvec": """(a, theta, axis, tol, check, f, lo):

@@ -20,7 +20,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from ._kernel_loops import ANGLES, BLOCK, LOOPS, MATRIX, MATRIX_BLOCK
+from ._kernel_loops import ANGLES, BLOCK, INNER, LOOPS, MATRIX, MATRIX_BLOCK
 
 
 def load(text: str) -> Any:
@@ -87,6 +87,14 @@ def _formulas() -> list[Any]:
     ]
 
 
+def _vectorised() -> list[Any]:
+    """The formulas that vectorised loops call (besides the plans' ``matrix``): inlined
+    by numba, with the sine and cosine of :mod:`~posekit.core._kernel_math`."""
+    from . import angvec
+
+    return [angvec.rodrigues_axis]
+
+
 def _bound() -> list[tuple[Any, str, dict[str, Any]]]:
     """Formula functions copied with arguments bound to constants (a flag that changes
     the length of what they return): the function, the copy's name, the bindings."""
@@ -120,8 +128,9 @@ def source(float_type: str) -> str:
         _copy(getattr(ScalarOps, attr), f"_ops_{attr}", done, consts)
     for attr in VECTOR:  # the vectorised loops' elementary functions
         _copy(getattr(_kernel_math, attr), f"_vec_{attr}", done, consts)
+    vectorised = _vectorised()
     for f in _formulas():
-        _copy(f, f.__name__, done, consts)
+        _copy(f, f.__name__, done, consts, inline=f in vectorised)
     for f, name, bind in _bound():
         _copy(f, name, done, consts, bind=bind)
     for seq, p in plans().items():
@@ -138,6 +147,8 @@ def source(float_type: str) -> str:
         f"BLOCK = {BLOCK}",
         *(f"{k} = {_const(v)}" for k, v in sorted(consts.items())),
     ]
+    for name, body in INNER.items():
+        done[name] = f'@njit(error_model="numpy")\ndef {name}{body}'
     bodies = dict(LOOPS)
     for seq in plans():
         block = MATRIX_BLOCK.replace("PLAN", f"matrix_{seq}")
@@ -158,8 +169,9 @@ class _Exact(tuple):  # type: ignore[type-arg]
 
 def _errors(loop: str) -> str:
     """The error model of a loop: NumPy's (no test of a divisor, no exception: the loop
-    vectorises) for the Euler matrices, which divide nothing, Python's elsewhere."""
-    return ', error_model="numpy"' if loop.startswith("mat_") else ""
+    vectorises) for the blocked loops (the Euler matrices, angvec: their divisors are
+    tested or none), Python's elsewhere."""
+    return ', error_model="numpy"' if loop.startswith(("mat_", "angvec")) else ""
 
 
 def _const(v: Any) -> str:
