@@ -4,7 +4,9 @@ line, the formulas they call and the compilation are :mod:`posekit.core._kernel_
 A loop reads pose ``i``'s entries (converted with ``F`` to the kernel's float type), tests
 what the NumPy path would refuse or rescale (then the pose is counted in ``bad`` and
 skipped: the caller runs the NumPy path, which raises its error or handles the case),
-calls one formula and writes the entries. No maths lives here either.
+calls one formula and writes the entries. No maths lives here either. The blocked loops
+(:data:`MATRIX`, ``angvec``) skip nothing: they count such a pose and compute garbage for
+it, in a loop LLVM vectorises (the caller discards the result when any is counted).
 """
 
 from __future__ import annotations
