@@ -6,8 +6,10 @@ what the NumPy path would refuse or rescale (then the pose is counted in ``bad``
 caller runs the NumPy path, which raises its error or handles the case), calls one formula
 and writes the entries. The loops over rotations (:data:`BLOCKED`) do so in blocks with
 no branch on a value (a counted pose is computed too, its garbage discarded), over flat
-arrays with constant strides: LLVM vectorises them. The others skip a counted pose
-(``continue``). No maths lives here either.
+arrays with constant strides; the loops over angles (:data:`MATRIX`, ``angvec``) copy a
+block into component-first buffers and run a straight-line inner loop on them: LLVM
+vectorises both. The others skip a counted pose (``continue``). No maths lives here
+either.
 """
 
 from __future__ import annotations
@@ -31,18 +33,36 @@ def _tree(terms: list[str]) -> str:
     return terms[0]
 
 
-#: The loop of a plan's matrix: angles ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
+#: Poses per block of the loops over angles, :data:`MATRIX` and ``angvec`` (their buffers
+#: stay in the L1 cache).
+SOA_BLOCK = 256
+
+#: The loop of a plan's matrix (``out`` 3x3, or 4x4 with no translation): angles
+#: ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
+#: Vectorised: per block of :data:`SOA_BLOCK` poses the angles are read into ``u`` ``(3, B)``,
+#: :data:`MATRIX_BLOCK` writes the entries into ``w`` ``(9, B)``, and ``w`` is written
+#: back transposed.
 MATRIX = """(x, out, f, i0, i1, i2):
     f = F(f)
+    n = x.shape[0]
     bad = 0
-    for i in prange(x.shape[0]):
-        a, b, c = F(x[i, i0]) * f, F(x[i, i1]) * f, F(x[i, i2]) * f
-        if not (a + b + c - (a + b + c) == 0.0):
-            bad += 1
-            continue
-        e = PLAN(a, b, c)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
+    for blk in prange((n + SOA_BLOCK - 1) // SOA_BLOCK):
+        lo = blk * SOA_BLOCK
+        m = min(SOA_BLOCK, n - lo)
+        u = np.empty((3, SOA_BLOCK), out.dtype)
+        w = np.empty((9, SOA_BLOCK), out.dtype)
+        for j in range(m):
+            u[0, j] = F(x[lo + j, i0]) * f
+            u[1, j] = F(x[lo + j, i1]) * f
+            u[2, j] = F(x[lo + j, i2]) * f
+        bad += BLOCKFN(u, w, m)
+        for j in range(m):
+            for k in range(9):
+                out[lo + j, k // 3, k % 3] = w[k, j]
+            if out.shape[1] == 4:
+                for k in range(3):
+                    out[lo + j, k, 3] = out[lo + j, 3, k] = 0.0
+                out[lo + j, 3, 3] = 1.0
     return bad
 """
 
@@ -67,6 +87,43 @@ def _at(k: int | str, hom_k: int | str | None = None) -> str:
         return f"F(a[16 * i + {k}])"
     return f"F(a[i * stride + ({hom_k} if hom else {k})])"
 
+
+#: The inner loop of :data:`MATRIX` (one function for its serial and threaded loops:
+#: compiled once): a straight-line loop over contiguous rows (no ``continue``; sine and
+#: cosine of :mod:`posekit.core._kernel_math`) that LLVM vectorises. A pose with an angle
+#: not finite or beyond ``LIMIT`` is counted (its entries are garbage: the caller then
+#: runs the NumPy path).
+MATRIX_BLOCK = (
+    """(u, w, m):
+    bad = 0
+    for j in range(m):
+        a, b, c = u[0, j], u[1, j], u[2, j]
+        bad += not ((abs(a) <= LIMIT) & (abs(b) <= LIMIT) & (abs(c) <= LIMIT))
+        e = PLAN(a, b, c)
+"""
+    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
+    + """    return bad
+"""
+)
+
+#: The inner loops of blocked loops (as :data:`MATRIX_BLOCK`), each compiled once: name
+#: and body. ``angvec_b``: the angle and axis ``u`` ``(4, B)`` to the entries ``w``; a
+#: pose whose squared norm is outside ``[lo, hi]`` (the zero axis with angle 0 counts as
+#: 1) or whose angle is not finite or beyond ``LIMIT`` is counted.
+INNER = {
+    "angvec_b": """(u, w, m, lo, hi):
+    bad = 0
+    for j in range(m):
+        t, x, y, z = u[0, j], u[1, j], u[2, j], u[3, j]
+        n2 = x * x + y * y + z * z
+        n2 = F(1.0) if (x == 0.0) & (y == 0.0) & (z == 0.0) & (t == 0.0) else n2
+        bad += not ((lo <= n2) & (n2 <= hi) & (abs(t) <= LIMIT))
+        e = rodrigues_axis(t, x, y, z, n2)
+"""
+    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
+    + """    return bad
+""",
+}
 
 #: The start of a blocked loop's pose ``i`` (flat ``a``: 9 or, ``hom``, 16 entries a pose):
 #: ``nb`` counts it if an entry is NaN or infinite or, with ``check``, it is not a rotation
@@ -300,23 +357,24 @@ LOOPS = {
 """,
     "angvec": """(th, v, out, f, lo, hi):
     f, lo, hi = F(f), F(lo), F(hi)
+    n = v.shape[0]
     bad = 0
-    for i in prange(v.shape[0]):
-        t = F(th[i]) * f
-        x, y, z = F(v[i, 0]), F(v[i, 1]), F(v[i, 2])
-        n2 = x * x + y * y + z * z
-        if x == 0.0 and y == 0.0 and z == 0.0 and t == 0.0:
-            n2 = F(1.0)
-        if not (lo <= n2 <= hi) or not (t - t == 0.0):
-            bad += 1
-            continue
-        e = rodrigues_axis(t, x, y, z, n2)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-        if out.shape[1] == 4:
-            for j in range(3):
-                out[i, j, 3] = out[i, 3, j] = 0.0
-            out[i, 3, 3] = 1.0
+    for blk in prange((n + SOA_BLOCK - 1) // SOA_BLOCK):
+        s = blk * SOA_BLOCK
+        m = min(SOA_BLOCK, n - s)
+        u = np.empty((4, SOA_BLOCK), out.dtype)
+        w = np.empty((9, SOA_BLOCK), out.dtype)
+        for j in range(m):
+            u[0, j] = F(th[s + j]) * f
+            u[1, j], u[2, j], u[3, j] = F(v[s + j, 0]), F(v[s + j, 1]), F(v[s + j, 2])
+        bad += angvec_b(u, w, m, lo, hi)
+        for j in range(m):
+            for k in range(9):
+                out[s + j, k // 3, k % 3] = w[k, j]
+            if out.shape[1] == 4:
+                for k in range(3):
+                    out[s + j, k, 3] = out[s + j, 3, k] = 0.0
+                out[s + j, 3, 3] = 1.0
     return bad
 """,
     "homtrans": """(a, p, out):
