@@ -20,7 +20,8 @@ import numpy as np
 
 #: Poses from which a batch takes a compiled kernel. A kernel beats the NumPy path from
 #: about 100 poses on, but the first one in a process costs numba's import and the cache's
-#: load (about 0.8 s; 1-2 s more when it compiles): only batches this large pay that.
+#: load (about 0.8 s; when it compiles, once per kernel and machine: 1-2 s for most,
+#: up to 5-8 s for a threaded Euler-angle loop): only batches this large pay that.
 THRESHOLD = 2048
 #: Poses from which the kernel's loop runs on numba's threads (``numba.set_num_threads``);
 #: measured on 2 shared cores, threads paid nowhere below this and little above.
