@@ -4,11 +4,12 @@ numba compiles ``math.atan2``, ``math.hypot``, ``math.sin`` and ``math.cos`` to 
 into libm, which LLVM cannot vectorise (PyPI's llvmlite has no SVML). The functions below
 are plain Python on floats, branch-free (conditional expressions only, no loops, so LLVM
 turns them into selects): :mod:`posekit.core._kernel_source` copies them into the kernels
-as it copies the formula functions, and a loop calling them vectorises. They keep their
-literals and constants in float64: a float32 kernel computes them in float64 and rounds
-the results once. The kernels pass them finite numbers only (a pose with a NaN or infinite
-entry, or an angle beyond :data:`LIMIT`, is counted and handed to the NumPy path, which
-uses libm); a NaN gives NaN.
+as it copies the formula functions, and a loop calling them vectorises. :func:`atan2` and
+:func:`hypot` compute in the kernel's float type (their constants exist in float32 too);
+the sine and cosine (:data:`FLOAT64`) keep their literals and constants in float64: a
+float32 kernel computes them in float64 and rounds the results once. The kernels pass
+them finite numbers only (a pose with a NaN or infinite entry, or an angle beyond
+:data:`LIMIT`, is counted and handed to the NumPy path, which uses libm); a NaN gives NaN.
 
 atan2, hypot
 ------------
@@ -60,6 +61,9 @@ from __future__ import annotations
 
 import math
 from typing import Any
+
+#: The functions a float32 kernel computes in float64 (the reduction by π/2 needs it).
+FLOAT64 = frozenset({"sincos", "sin", "cos", "_two_sum", "_poly8"})
 
 # -- atan2, hypot ------------------------------------------------------------------------
 

@@ -212,8 +212,8 @@ def _copy(
     :mod:`~posekit.core._kernel_math` (:data:`VECTOR`; a sine and a cosine of one angle
     from one ``sincos``).
     Module-level floats and tuples of floats that ``f`` reads become constants ``F(...)``;
-    those of :mod:`~posekit.core._kernel_math` and its literals stay float64 (``exact``;
-    its public functions round what they return to ``F``).
+    those of :data:`~posekit.core._kernel_math.FLOAT64`'s functions and their literals stay
+    float64 (``exact``; the public ones round what they return to ``F``).
     """
     import ast
     import inspect
@@ -235,7 +235,9 @@ def _copy(
     fn = ast.parse(textwrap.dedent(inspect.getsource(f))).body[0]
     if not isinstance(fn, ast.FunctionDef):
         raise TypeError(f"posekit kernels: cannot compile {f!r}")
-    exact = f.__module__ == f"{__package__}._kernel_math"
+    from . import _kernel_math as km
+
+    exact = f.__module__ == km.__name__ and f.__name__ in km.FLOAT64
     rw = _Rewrite(exact)
     if this is not None:
         fn = _specialise(fn, this, rw.names)
