@@ -746,6 +746,19 @@ TOKENS = st.one_of(
 ).filter(lambda t: not t.startswith(("--plot", "--animate")))
 
 
+@pytest.mark.parametrize("option", ["--atol", "--order", "--plot", "--animate"])
+def test_an_option_before_the_separator_lacks_its_value(option: str) -> None:
+    """``--atol --`` (found by the test below): the option's one-line error, not a
+    traceback (argparse read "--atol=--" as an empty list)."""
+    code, out, err = run(["show", option, "--", "rpy", "1", "2", "3"])
+    assert code == 2
+    assert out == ""
+    assert (
+        err
+        == f"posekit: error: argument {option}: expected one argument (see posekit show --help)\n"
+    )
+
+
 @given(
     argv=st.one_of(
         st.lists(TOKENS, max_size=14).map(lambda a: ["show", *a]), st.lists(TOKENS, max_size=4)

@@ -522,7 +522,8 @@ def _split(argv: list[str]) -> tuple[list[str], list[str]]:
         if token == "--":
             terms += _SEPARATORS.sub(" ", " ".join(argv[i + 1 :])).split()
             break
-        if token in _VALUED and i + 1 < len(argv):
+        if token in _VALUED and i + 1 < len(argv) and argv[i + 1] != "--":
+            # (argparse reads "--atol=--" as an empty list: "--" is its own separator)
             options.append(f"{token}={argv[i + 1]}")
             i += 1
         elif token.startswith("--") or token == "-h":
