@@ -37,34 +37,41 @@ def _tree(terms: list[str]) -> str:
 #: stay in the L1 cache).
 SOA_BLOCK = 256
 
+#: The end of a loop over angles' block (poses ``s`` to ``s + m``): the entries ``w``
+#: ``(9, B)`` written back into ``out``, 3x3 or 4x4 (no translation), and the count.
+_WRITE_BACK = """
+        for j in range(m):
+            for k in range(9):
+                out[s + j, k // 3, k % 3] = w[k, j]
+            if out.shape[1] == 4:
+                for k in range(3):
+                    out[s + j, k, 3] = out[s + j, 3, k] = 0.0
+                out[s + j, 3, 3] = 1.0
+    return bad
+"""
+
 #: The loop of a plan's matrix (``out`` 3x3, or 4x4 with no translation): angles
 #: ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
 #: Vectorised: per block of :data:`SOA_BLOCK` poses the angles are read into ``u`` ``(3, B)``,
 #: :data:`MATRIX_BLOCK` writes the entries into ``w`` ``(9, B)``, and ``w`` is written
 #: back transposed.
-MATRIX = """(x, out, f, i0, i1, i2):
+MATRIX = (
+    """(x, out, f, i0, i1, i2):
     f = F(f)
     n = x.shape[0]
     bad = 0
     for blk in prange((n + SOA_BLOCK - 1) // SOA_BLOCK):
-        lo = blk * SOA_BLOCK
-        m = min(SOA_BLOCK, n - lo)
+        s = blk * SOA_BLOCK
+        m = min(SOA_BLOCK, n - s)
         u = np.empty((3, SOA_BLOCK), out.dtype)
         w = np.empty((9, SOA_BLOCK), out.dtype)
         for j in range(m):
-            u[0, j] = F(x[lo + j, i0]) * f
-            u[1, j] = F(x[lo + j, i1]) * f
-            u[2, j] = F(x[lo + j, i2]) * f
-        bad += BLOCKFN(u, w, m)
-        for j in range(m):
-            for k in range(9):
-                out[lo + j, k // 3, k % 3] = w[k, j]
-            if out.shape[1] == 4:
-                for k in range(3):
-                    out[lo + j, k, 3] = out[lo + j, 3, k] = 0.0
-                out[lo + j, 3, 3] = 1.0
-    return bad
-"""
+            u[0, j] = F(x[s + j, i0]) * f
+            u[1, j] = F(x[s + j, i1]) * f
+            u[2, j] = F(x[s + j, i2]) * f
+        bad += BLOCKFN(u, w, m)"""
+    + _WRITE_BACK
+)
 
 #: Poses per block of the blocked loops (:data:`BLOCKED`).
 BLOCK = 1024
@@ -367,16 +374,8 @@ LOOPS = {
         for j in range(m):
             u[0, j] = F(th[s + j]) * f
             u[1, j], u[2, j], u[3, j] = F(v[s + j, 0]), F(v[s + j, 1]), F(v[s + j, 2])
-        bad += angvec_b(u, w, m, lo, hi)
-        for j in range(m):
-            for k in range(9):
-                out[s + j, k // 3, k % 3] = w[k, j]
-            if out.shape[1] == 4:
-                for k in range(3):
-                    out[s + j, k, 3] = out[s + j, 3, k] = 0.0
-                out[s + j, 3, 3] = 1.0
-    return bad
-""",
+        bad += angvec_b(u, w, m, lo, hi)"""
+    + _WRITE_BACK,
     "homtrans": """(a, p, out):
     for i in prange(p.shape[0]):
         x, y, z = F(p[i, 0]), F(p[i, 1]), F(p[i, 2])

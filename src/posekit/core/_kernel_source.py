@@ -227,7 +227,7 @@ def _copy(
         fname = str(getattr(f, "__name__", ""))
         if getattr(math, fname, None) is not f:
             raise TypeError(f"posekit kernels: cannot compile {f!r}")
-        g = _kernel_math(fname)
+        g = _libm_twin(fname)
         if g is not None:
             _copy(g, f"_km_{fname}", done, consts)
         done[name] = f"{name} = {'_km_' if g is not None else 'math.'}{fname}"
@@ -255,7 +255,7 @@ def _copy(
     for g in sorted(rw.names):
         v = f.__globals__.get(g, getattr(this, "__dict__", {}).get(g))
         if g.startswith("_km_"):
-            v = _kernel_math(g[4:])
+            v = _libm_twin(g[4:])
         if isinstance(v, types.FunctionType):
             _copy(v, g, done, consts)
         elif isinstance(v, float) or (
@@ -301,7 +301,7 @@ class _Rewrite:
                 if _is_ops(n.value):
                     return ast.Name(f"_ops_{n.attr}", ast.Load())
                 m = n.value
-                if isinstance(m, ast.Name) and m.id == "math" and _kernel_math(n.attr):
+                if isinstance(m, ast.Name) and m.id == "math" and _libm_twin(n.attr):
                     self.names.add(f"_km_{n.attr}")
                     return ast.Name(f"_km_{n.attr}", ast.Load())
                 s.generic_visit(n)
@@ -335,7 +335,7 @@ class _Rewrite:
         return T().visit(node)
 
 
-def _kernel_math(name: str) -> Any:
+def _libm_twin(name: str) -> Any:
     """The function of :mod:`posekit.core._kernel_math` that replaces ``math.<name>`` in
     every kernel (a vectorisable one), or None; the sine and cosine (:data:`VECTOR`) only
     in the vectorised loops over angles (in a scalar loop libm's are faster)."""
