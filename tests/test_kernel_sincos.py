@@ -35,15 +35,16 @@ def _pio2_scaled(bits: int) -> int:
     return (16 * arctan_inv(5) - 4 * arctan_inv(239)) >> 22  # π 2**bits, halved
 
 
-def closest_to_multiples_of_pio2(count: int) -> tuple[np.ndarray, float]:
-    """The ``count`` doubles in ``(0, LIMIT]`` closest to a multiple ``k π/2`` (for every
-    k, the nearest double to ``k π/2``), and ``log2`` of the smallest distance."""
+def closest_to_multiples_of_pio2(count: int, digits: int = 53) -> tuple[np.ndarray, float]:
+    """The ``count`` floats (of ``digits`` significant bits: 53 doubles, 24 float32) in
+    ``(0, LIMIT]`` closest to a multiple ``k π/2`` (for every k, the nearest float to
+    ``k π/2``), and ``log2`` of the smallest distance."""
     bits = 300
     pio2 = _pio2_scaled(bits)
     best = []
     for k in range(1, int(LIMIT / (math.pi / 2)) + 1):
         y = k * pio2
-        ulp = 1 << (y.bit_length() - 53)
+        ulp = 1 << (y.bit_length() - digits)
         d = y % ulp
         x, dist = (y - d, d) if 2 * d < ulp else (y - d + ulp, ulp - d)
         best.append((dist, x))
@@ -121,6 +122,15 @@ def test_the_smallest_reduced_argument_is_as_documented(worst) -> None:
     assert np.all(np.abs(xs) <= LIMIT * (1 + 2**-52))
 
 
+def test_the_smallest_reduced_float32_argument_is_as_documented() -> None:
+    """_sincos_narrow's premise: over all float32 up to LIMIT, ``|x - k π/2|`` is at least
+    ``2**-27.83``, at x = 252.89821 (k = 161)."""
+    xs, log2_min = closest_to_multiples_of_pio2(3, digits=24)
+    assert float(np.float32(xs[0])) == xs[0]
+    assert abs(xs[0] - 252.89821) < 1e-5
+    assert -27.84 < log2_min < -27.83
+
+
 def test_sincos_float64_within_one_ulp(worst) -> None:
     x = inputs(np.random.default_rng(7), worst[0])
     x = x[np.abs(x) <= LIMIT]
@@ -137,15 +147,36 @@ def test_sincos_float64_within_one_ulp(worst) -> None:
 
 
 def test_sincos_float32_is_the_rounded_float64(worst) -> None:
-    """A float32 kernel computes sine and cosine in float64: rounded once, within half an
-    ulp (and a hair) of float32."""
-    x = inputs(np.random.default_rng(8), worst[0]).astype(np.float32)
+    """A float32 kernel computes sine and cosine in float64 (_sincos_narrow, to 2**-36
+    relative): rounded once, within half an ulp and 2**-12 of float32; at the float32
+    inputs closest to multiples of π/2 too. Plain Python gives the same numbers."""
+    near, _ = closest_to_multiples_of_pio2(300, digits=24)
+    x = np.concatenate([inputs(np.random.default_rng(8), worst[0]), near, -near])
+    x = x.astype(np.float32)
     x = x[np.abs(x) <= LIMIT]
     s, c = np.empty_like(x), np.empty_like(x)
     _sincos_loop(True)(x, s, c)
     xl = x.astype(np.longdouble)
-    assert _ulps(s, np.sin(xl), 24).max() <= 0.5 + 1e-6
-    assert _ulps(c, np.cos(xl), 24).max() <= 0.5 + 1e-6
+    assert _ulps(s, np.sin(xl), 24).max() <= 0.5 + 2**-12
+    assert _ulps(c, np.cos(xl), 24).max() <= 0.5 + 2**-12
+    py = np.array([_kernel_math._sincos_narrow(float(v)) for v in x[:: len(x) // 500]])
+    np.testing.assert_array_equal(py.astype(np.float32)[:, 0], s[:: len(x) // 500])
+    np.testing.assert_array_equal(py.astype(np.float32)[:, 1], c[:: len(x) // 500])
+
+
+def test_the_float32_kernel_takes_the_shorter_path() -> None:
+    """``F(1e-50) == 0.0`` is constant in a kernel: the float32 loop holds only
+    _sincos_narrow's arithmetic (far fewer float64 additions than sincos's TwoSums)."""
+    import re
+
+    counts = []
+    for f32 in (False, True):
+        loop = _sincos_loop(f32)
+        x = np.ones(4, np.float32 if f32 else np.float64)
+        loop(x, x.copy(), x.copy())
+        asm = loop.inspect_asm(loop.signatures[0])
+        counts.append(len(re.findall(r"\tv(add|sub)[sp]d", asm)))
+    assert counts[1] < 0.6 * counts[0], counts
 
 
 def test_sincos_signed_zero_tiny_and_subnormal() -> None:

@@ -271,24 +271,6 @@ def test_zyz_and_rpy(rng, monkeypatch, dtype) -> None:
         assert_angles(*both(monkeypatch, pk.tr2rpy, R, order=order), 8)
 
 
-@pytest.mark.parametrize("dtype", DTYPES)
-def test_trinv_and_se3_composition(rng, monkeypatch, dtype) -> None:
-    T = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
-    T2 = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
-    assert_ulps(*both(monkeypatch, pk.trinv, T), 4)
-
-    def product(a, b):
-        return (pk.SE3(a) * pk.SE3(b)).A
-
-    got, want = both(monkeypatch, product, T, T2)
-    assert_ulps(got, want, 4)
-    np.testing.assert_array_equal(got[..., 3, :], want[..., 3, :])
-    T[1, 5, 0, 3] = np.inf
-    monkeypatch.setenv("POSEKIT_KERNELS", "always")
-    with pytest.raises(ValueError, match=r"T: expected finite numbers.*\(1, 5, 0, 3\)"):
-        pk.trinv(T)
-
-
 def adversarial_rotvecs(rng: np.random.Generator, n: int = N) -> np.ndarray:
     """Rotation vectors: random, of every special angle about random axes (1e-12, pi -
     1e-12, pi), zero, and the rest random."""
@@ -363,17 +345,6 @@ def test_trexp_hands_huge_and_tiny_vectors_to_the_numpy_path(rng, monkeypatch) -
     monkeypatch.setenv("POSEKIT_KERNELS", "always")
     with pytest.raises(ValueError, match=r"x: expected a rotation vector whose norm"):
         pk.trexp(np.full((40, 3), 1.5e308))
-
-
-@pytest.mark.parametrize("dtype", DTYPES)
-def test_homtrans(rng, monkeypatch, dtype) -> None:
-    T = pk.rand_tr(rng, (2, N // 2)).astype(dtype)
-    p = (rng.normal(size=(2, N // 2, 3)) * 10.0).astype(dtype)
-    assert_ulps(*both(monkeypatch, pk.homtrans, T, p), 4 * 10)
-    assert_ulps(*both(monkeypatch, pk.homtrans, T[..., :3, :3], p), 4 * 10)
-    # one transform, a batch of points: broadcast to the kernel, not copied
-    assert_ulps(*both(monkeypatch, pk.homtrans, T[0, 0], p), 4 * 10)
-    assert_ulps(*both(monkeypatch, pk.homtrans, T[0, 0, :3, :3], p), 4 * 10)
 
 
 def test_new_kernels_are_taken(rng, monkeypatch) -> None:
@@ -516,13 +487,25 @@ def test_threads_give_the_serial_result_bit_for_bit(rng, dtype) -> None:
     R = adversarial_rotations(rng).astype(dtype)
     q = _unit(rng, len(R)).astype(dtype)
     mod = _kernels._module(dtype == np.float32)
+    M = np.tile(np.eye(4, dtype=dtype), (len(q), 1, 1))
+    M[:, :3, :3], M[:, :3, 3] = R, R[:, 2, :]
+    for name, inputs, k, params in [
+        ("q2r", (q,), 9, (1e-30, 1e30)),
+        ("qqmul", (q, q[::-1]), 4, ()),
+        ("qvmul", (q, R[:, 0, :]), 3, (1e-30, 1e30)),
+        ("homtrans_r", (R, R[:, 1, :]), 3, ()),
+        ("homtrans", (M, R[:, 1, :]), 3, ()),
+        ("trinv", (M,), 16, ()),
+        ("compose", (M, M[::-1]), 16, ()),
+    ]:
+        flats = [np.ascontiguousarray(x).reshape(-1) for x in inputs]
+        a, b = (np.empty(len(q) * k, dtype) for _ in range(2))
+        assert getattr(mod, f"{name}_s")(flats[0], len(q), *flats[1:], a, *params) == 0
+        assert getattr(mod, f"{name}_p")(flats[0], len(q), *flats[1:], b, *params) == 0
+        np.testing.assert_array_equal(a, b)
     for name, args, shape in [
-        ("q2r", (q, 1e-30, 1e30), (3, 3)),
-        ("qqmul", (q, q[::-1].copy()), (4,)),
-        ("qvmul", (q, R[:, 0, :].copy(), 1e-30, 1e30), (3,)),
         ("angvec", (q[:, 0].copy(), R[:, 0, :].copy(), 1.0, 1e-30, 1e30), (3, 3)),
         ("trexp", (R[:, 0, :] * 3.0, 1e-30, 1e30), (3, 3)),
-        ("homtrans", (R, R[:, 1, :].copy()), (3,)),
         ("mat_ZYZ", (R[:, 0, :] * 3.0, 1.0, 0, 1, 2), (3, 3)),
         ("mat_ZYX", (R[:, 1, :] * 100.0, np.pi / 180, 2, 1, 0), (3, 3)),
     ]:

@@ -177,7 +177,7 @@ class MatrixPose(Rotations):
             if a.ndim == 2 and b.ndim == 2:
                 out = a.dot(b)  # the BLAS product of a @ b, at half of matmul's overhead
             elif a.size >= _KERNEL_SIZE and (k := _kernels.compose(a, b)) is not None:
-                # SE3 batches of THRESHOLD poses or more, compiled (posekit[fast])
+                # SO3 and SE3 batches of THRESHOLD poses or more, compiled (posekit[fast])
                 out = k
             else:
                 try:

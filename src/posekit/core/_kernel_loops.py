@@ -4,25 +4,23 @@ line, the formulas they call and the compilation are :mod:`posekit.core._kernel_
 A loop reads pose ``i``'s entries (converted with ``F`` to the kernel's float type), tests
 what the NumPy path would refuse or rescale (then the pose is counted in ``bad``: the
 caller runs the NumPy path, which raises its error or handles the case), calls one formula
-and writes the entries. The loops over rotations (:data:`BLOCKED`) do so in blocks with
-no branch on a value (a counted pose is computed too, its garbage discarded), over flat
-arrays with constant strides; the loops over angles (:data:`MATRIX`, ``angvec``) copy a
-block into component-first buffers and run a straight-line inner loop on them: LLVM
-vectorises both. The others skip a counted pose (``continue``). No maths lives here
-either.
+and writes the entries.
+
+- The loops over rotations (:data:`BLOCKED`) and over quaternions, transforms and points
+  (:data:`FLAT`) run in blocks with no branch on a value (a counted pose is computed too,
+  its garbage discarded), over flat arrays with constant strides, and flag a block that
+  holds such a pose (a ``bool``: an ``int64`` count is the loop's widest type, and LLVM
+  gives float32 vectors half their lanes; but see :func:`blocked`).
+- The loops over angles (:data:`MATRIX`, :data:`ELEMENTARY`, ``angvec``) copy a block into
+  component-first buffers and run a straight-line inner loop on them.
+- LLVM vectorises all of these. The others skip a counted pose (``continue``).
+
+No maths lives here either.
 """
 
 from __future__ import annotations
 
-
-def _top(a: str) -> str:
-    """The twelve entries of the top three rows of the 4x4 pose i of ``a``."""
-    return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(4)) + ")"
-
-
-def _reads(a: str) -> str:
-    """``(F(a[i, 0, 0]), F(a[i, 0, 1]), ...)``: the nine rotation entries of pose i."""
-    return "(" + ", ".join(f"F({a}[i, {r}, {c}])" for r in range(3) for c in range(3)) + ")"
+from typing import Any
 
 
 def _tree(terms: list[str]) -> str:
@@ -50,27 +48,64 @@ _WRITE_BACK = """
     return bad
 """
 
-#: The loop of a plan's matrix (``out`` 3x3, or 4x4 with no translation): angles
-#: ``(N, 3)``, in the order ``i0 i1 i2``, times ``f``.
-#: Vectorised: per block of :data:`SOA_BLOCK` poses the angles are read into ``u`` ``(3, B)``,
-#: :data:`MATRIX_BLOCK` writes the entries into ``w`` ``(9, B)``, and ``w`` is written
-#: back transposed.
-MATRIX = (
-    """(x, out, f, i0, i1, i2):
-    f = F(f)
-    n = x.shape[0]
+
+def _soa_loop(params: str, floats: str, reads: list[str], call: str) -> str:
+    """A loop over angles (``out`` 3x3, or 4x4 with no translation): per block of
+    :data:`SOA_BLOCK` poses, ``reads`` (of pose ``s + j``) into the rows of ``u``, then
+    ``call``, the inner block (:func:`_soa_block`: it writes the entries into ``w``
+    ``(9, B)`` and returns the block's flag), and ``w`` is written back transposed.
+    ``floats`` are the params converted with ``F``."""
+    conv = f"{floats} = " + ", ".join(f"F({p})" for p in floats.split(", "))
+    rows = "".join(f"\n            u[{r}, j] = {v}" for r, v in enumerate(reads))
+    return (
+        f"""({params}):
+    {conv}
+    n = out.shape[0]
     bad = 0
     for blk in prange((n + SOA_BLOCK - 1) // SOA_BLOCK):
         s = blk * SOA_BLOCK
         m = min(SOA_BLOCK, n - s)
-        u = np.empty((3, SOA_BLOCK), out.dtype)
+        u = np.empty(({len(reads)}, SOA_BLOCK), out.dtype)
         w = np.empty((9, SOA_BLOCK), out.dtype)
-        for j in range(m):
-            u[0, j] = F(x[s + j, i0]) * f
-            u[1, j] = F(x[s + j, i1]) * f
-            u[2, j] = F(x[s + j, i2]) * f
-        bad += BLOCKFN(u, w, m)"""
-    + _WRITE_BACK
+        for j in range(m):{rows}
+        bad += {call}"""
+        + _WRITE_BACK
+    )
+
+
+def _soa_block(params: str, body: str) -> str:
+    """The inner block of a loop over angles (one function for its serial and threaded
+    loops: compiled once): a straight-line loop over contiguous rows (no ``continue``;
+    sine and cosine of :mod:`posekit.core._kernel_math`) that LLVM vectorises. ``body``
+    reads pose ``j``, sets the flag ``bad`` (a pose with an angle not finite or beyond
+    ``LIMIT``: its entries are garbage, the caller runs the NumPy path) and computes the
+    nine entries ``e``, written into ``w``."""
+    writes = "".join(f"\n        w[{k}, j] = e[{k}]" for k in range(9))
+    return f"""({params}):
+    bad = False
+    for j in range(m):{body}{writes}
+    return bad
+"""
+
+
+#: The loop of a plan's matrix: angles ``(N, 3)``, in the order ``i0 i1 i2``, times
+#: ``f`` (``BLOCKFN``: the plan's :data:`MATRIX_BLOCK`).
+MATRIX = _soa_loop(
+    "x, out, f, i0, i1, i2", "f", [f"F(x[s + j, i{k}]) * f" for k in range(3)], "BLOCKFN(u, w, m)"
+)
+
+#: The loop of a rotation about a coordinate axis: angles ``(N,)`` times ``f``
+#: (``BLOCKFN``: the axis's :data:`ELEMENTARY_BLOCK`).
+ELEMENTARY = _soa_loop("x, out, f", "f", ["F(x[s + j]) * f"], "BLOCKFN(u, w, m)")
+
+#: The inner block of :data:`ELEMENTARY` (``ENTRIES``: the formula of the axis, such as
+#: ``rx_entries``).
+ELEMENTARY_BLOCK = _soa_block(
+    "u, w, m",
+    """
+        t = u[0, j]
+        bad = bad | (not (abs(t) <= LIMIT))
+        e = ENTRIES(t)""",
 )
 
 #: Poses per block of the blocked loops (:data:`BLOCKED`).
@@ -95,48 +130,37 @@ def _at(k: int | str, hom_k: int | str | None = None) -> str:
     return f"F(a[i * stride + ({hom_k} if hom else {k})])"
 
 
-#: The inner loop of :data:`MATRIX` (one function for its serial and threaded loops:
-#: compiled once): a straight-line loop over contiguous rows (no ``continue``; sine and
-#: cosine of :mod:`posekit.core._kernel_math`) that LLVM vectorises. A pose with an angle
-#: not finite or beyond ``LIMIT`` is counted (its entries are garbage: the caller then
-#: runs the NumPy path).
-MATRIX_BLOCK = (
-    """(u, w, m):
-    bad = 0
-    for j in range(m):
+#: The inner block of :data:`MATRIX` (``PLAN``: the plan's ``matrix``).
+MATRIX_BLOCK = _soa_block(
+    "u, w, m",
+    """
         a, b, c = u[0, j], u[1, j], u[2, j]
-        bad += not ((abs(a) <= LIMIT) & (abs(b) <= LIMIT) & (abs(c) <= LIMIT))
-        e = PLAN(a, b, c)
-"""
-    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
-    + """    return bad
-"""
+        bad = bad | (not ((abs(a) <= LIMIT) & (abs(b) <= LIMIT) & (abs(c) <= LIMIT)))
+        e = PLAN(a, b, c)""",
 )
 
-#: The inner loops of blocked loops (as :data:`MATRIX_BLOCK`), each compiled once: name
+#: The inner blocks of the loops over angles (as :data:`MATRIX_BLOCK`), each compiled once: name
 #: and body. ``angvec_b``: the angle and axis ``u`` ``(4, B)`` to the entries ``w``; a
 #: pose whose squared norm is outside ``[lo, hi]`` (the zero axis with angle 0 counts as
 #: 1) or whose angle is not finite or beyond ``LIMIT`` is counted.
 INNER = {
-    "angvec_b": """(u, w, m, lo, hi):
-    bad = 0
-    for j in range(m):
+    "angvec_b": _soa_block(
+        "u, w, m, lo, hi",
+        """
         t, x, y, z = u[0, j], u[1, j], u[2, j], u[3, j]
         n2 = x * x + y * y + z * z
         n2 = F(1.0) if (x == 0.0) & (y == 0.0) & (z == 0.0) & (t == 0.0) else n2
-        bad += not ((lo <= n2) & (n2 <= hi) & (abs(t) <= LIMIT))
-        e = rodrigues_axis(t, x, y, z, n2)
-"""
-    + "".join(f"        w[{k}, j] = e[{k}]\n" for k in range(9))
-    + """    return bad
-""",
+        bad = bad | (not ((lo <= n2) & (n2 <= hi) & (abs(t) <= LIMIT)))
+        e = rodrigues_axis(t, x, y, z, n2)""",
+    ),
 }
 
 #: The start of a blocked loop's pose ``i`` (flat ``a``: 9 or, ``hom``, 16 entries a pose):
-#: ``nb`` counts it if an entry is NaN or infinite or, with ``check``, it is not a rotation
-#: to ``tol``; its nine rotation entries are ``r``. With ``check`` the nine need no test of
-#: their own: a NaN or infinite entry makes its column's squared norm NaN or infinite,
-#: which the test refuses. Pairwise sums test the other entries. No branch on a value.
+#: ``ok`` is False if an entry is NaN or infinite or, with ``check``, it
+#: is not a rotation to ``tol``; its nine rotation entries are ``r``. With ``check`` the
+#: nine need no test of their own: a NaN or infinite entry makes its column's squared
+#: norm NaN or infinite, which the test refuses. Pairwise sums test the other entries.
+#: No branch on a value.
 _READ_ROTATION = (
     """
         r = ("""
@@ -151,10 +175,10 @@ _READ_ROTATION = (
     + _tree([f"r[{j}]" for j in range(9)])
     + """
         ok = (t - t == 0.0) & (single_rotation_ok(r, tol) | (not check))
-        nb += 0 if ok else 1"""
+        nb = nb | (not ok)"""
 )
 
-#: After :data:`_READ_ROTATION` of a 4x4 pose: counted if, with ``check``, its bottom row
+#: After :data:`_READ_ROTATION` of a 4x4 pose: flagged if, with ``check``, its bottom row
 #: is not ``(0, 0, 0, 1)`` to ``tol``.
 _BOTTOM = (
     """
@@ -164,8 +188,15 @@ _BOTTOM = (
     + "), abs("
     + _at(15)
     + """ - F(1.0)))
-            nb += 1 if check & (not (bm <= tol)) else 0"""
+            nb = nb | (check & (not (bm <= tol)))"""
 )
+
+
+def _reads_flat(a: str, stride: int, ks: Any = None) -> str:
+    """``(F(a[stride * i + k]), ...)``: entries ``ks`` (all ``stride`` by default) of pose
+    i of the flat ``a``."""
+    ks = range(stride) if ks is None else ks
+    return "(" + ", ".join(f"F({a}[{stride} * i + {k}])" for k in ks) + ")"
 
 
 def _writes(out: str, stride: int, values: list[str]) -> str:
@@ -202,7 +233,7 @@ BLOCKED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]
         """
         w, x, y, z = shepperd_select(r)
         n2 = x * x + y * y + z * z
-        nb += 1 if (n2 < lo) & ((x != 0.0) | (y != 0.0) | (z != 0.0)) else 0
+        nb = nb | ((n2 < lo) & ((x != 0.0) | (y != 0.0) | (z != 0.0)))
         e = quaternion_angvec(w, x, y, z, n2, F(1.0))
         theta[i] = e[0] / f"""
         + _writes("axis", 3, ["e[1]", "e[2]", "e[3]"]),
@@ -269,21 +300,155 @@ BLOCKED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]
 }
 
 
-def blocked(name: str, block: str) -> tuple[str, str]:
+#: Loops over flat C-order arrays of quaternions, transforms and points, in blocks of
+#: :data:`BLOCK` (the branch-free form of :data:`BLOCKED`, which LLVM vectorises:
+#: constant strides, no ``continue``, a block's bad pose flagged with a ``bool``):
+#: ``name: (params, (array, entries a pose)..., body)``.
+#: A kernel is ``name(a, n, *rest)`` for params ``a, *rest`` (``a`` flat, holding ``n``
+#: poses); the block's body reads pose ``i`` and sets ``nb``.
+FLAT: dict[str, tuple[str, tuple[tuple[str, int], ...], str]] = {
+    "q2r": (
+        "a, out, lo, hi",
+        (("a", 4), ("out", 9)),
+        """
+        w, x, y, z = """
+        + _reads_flat("a", 4)
+        + """
+        n2 = w * w + x * x + y * y + z * z
+        nb = nb | (not ((lo <= n2) & (n2 <= hi)))
+        e = r_entries(w, x, y, z, F(2.0) / n2)"""
+        + _writes("out", 9, [f"e[{k}]" for k in range(9)]),
+    ),
+    "qqmul": (
+        "a, b, out",
+        (("a", 4), ("b", 4), ("out", 4)),
+        """
+        p = """
+        + _reads_flat("a", 4)
+        + """
+        q = """
+        + _reads_flat("b", 4)
+        + """
+        t = ((p[0] + p[1]) + (p[2] + p[3])) + ((q[0] + q[1]) + (q[2] + q[3]))
+        nb = nb | (not (t - t == 0.0))
+        e = _hamilton(p, q)"""
+        + _writes("out", 4, [f"e[{k}]" for k in range(4)]),
+    ),
+    "trinv": (
+        "a, out",
+        (("a", 16), ("out", 16)),
+        """
+        e = """
+        + _reads_flat("a", 16)
+        + """
+        t = """
+        + _tree([f"e[{k}]" for k in range(16)])
+        + """
+        nb = nb | (not (t - t == 0.0))
+        o = _inverse_entries(e)"""
+        + _writes("out", 16, [f"o[{k}]" for k in range(16)]),
+    ),
+    # SE3 * SE3 (the classes hold valid poses: nothing to test)
+    "compose": (
+        "a, b, out",
+        (("a", 16), ("b", 16), ("out", 16)),
+        """
+        e = product_entries("""
+        + f"{_reads_flat('a', 16, range(12))}, {_reads_flat('b', 16, range(12))})"
+        + _writes("out", 16, [f"e[{k}]" for k in range(12)] + ["F(0.0)"] * 3 + ["F(1.0)"]),
+    ),
+    # SO3 * SO3
+    "compose_r": (
+        "a, b, out",
+        (("a", 9), ("b", 9), ("out", 9)),
+        """
+        e = rotation_product_entries("""
+        + f"{_reads_flat('a', 9)}, {_reads_flat('b', 9)})"
+        + _writes("out", 9, [f"e[{k}]" for k in range(9)]),
+    ),
+    # N transforms and N points (homtrans_r: N rotations), the points as they are
+    "homtrans": (
+        "a, p, out",
+        (("a", 16), ("p", 3), ("out", 3)),
+        """
+        e = rotated_point("""
+        + f"{_reads_flat('a', 16, (0, 1, 2, 4, 5, 6, 8, 9, 10))}, {_reads_flat('p', 3)[1:-1]})"
+        + _writes("out", 3, [f"e[{k}] + F(a[16 * i + {4 * k + 3}])" for k in range(3)]),
+    ),
+    "homtrans_r": (
+        "a, p, out",
+        (("a", 9), ("p", 3), ("out", 3)),
+        """
+        e = rotated_point("""
+        + f"{_reads_flat('a', 9)}, {_reads_flat('p', 3)[1:-1]})"
+        + _writes("out", 3, [f"e[{k}]" for k in range(3)]),
+    ),
+    "qvmul": (
+        "a, b, out, lo, hi",
+        (("a", 4), ("b", 3), ("out", 3)),
+        """
+        q = """
+        + _reads_flat("a", 4)
+        + """
+        v = """
+        + _reads_flat("b", 3)
+        + """
+        n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]  # as the NumPy path
+        t = v[0] + v[1] + v[2]
+        nb = nb | (not ((lo <= n2) & (n2 <= hi) & (t - t == 0.0)))
+        e = _rotate(q, v, F(2.0) / n2)"""
+        + _writes("out", 3, [f"e[{k}]" for k in range(3)]),
+    ),
+}
+
+
+def flat(name: str, block: str) -> tuple[str, str]:
+    """The signatures and bodies of the loop ``name`` of :data:`FLAT` and of its block
+    (called ``block``; forceinline: the arrays sliced to the block, so that the index
+    ``i`` counts from 0, as LLVM needs), the blocks threaded with ``prange``."""
+    params, widths, body = FLAT[name]
+    floats = [p for p in params.split(", ") if p in ("lo", "hi")]
+    conv = "".join(f"\n    {p} = F({p})" for p in floats)
+    slices = "".join(f"\n    {a} = {a}[s * {k} : (s + m) * {k}]" for a, k in widths)
+    inner = f"""({params}, s, m):{slices}
+    nb = False
+    for i in range(m):{body}
+    return nb
+"""
+    first, rest = params.split(", ", 1)
+    loop = f"""({first}, n, {rest}):{conv}
+    bad = 0
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        s = blk * BLOCK
+        m = min(BLOCK, n - s)
+        bad += {block}({params}, s, m)
+    return bad
+"""
+    return loop, inner
+
+
+def blocked(name: str, block: str) -> tuple[str, str, str]:
     """The signatures and bodies of the blocked loop ``name`` of :data:`BLOCKED` and of
-    its block (called ``block``; forceinline): the floats of the params converted with
-    ``F``, the blocks threaded with ``prange``."""
+    its blocks (called ``block`` for 3x3 rotations and ``block + "_h"`` for 4x4
+    transforms; forceinline): the floats of the params converted with ``F``, the blocks
+    threaded with ``prange``.
+
+    The two blocks differ in the type of their flag ``nb`` only: ``bool`` for 3x3 input,
+    ``int64`` for 4x4 (measured, float32 and float64: a 3x3 loop runs up to 2x faster
+    with a ``bool``, where an ``int64`` is the loop's widest type and halves float32's
+    vector lanes; a 4x4 loop, which reads every 16th entry, up to 3x slower with it)."""
     params, outs, flags, body = BLOCKED[name]
     floats = [p for p in params.split(", ") if p in ("tol", "lock", "g", "f", "lo")]
     slices = "".join(f"\n    {o} = {o}[s * {k} : (s + m) * {k}]" for o, k in outs)
     inner = f"""(a, {params}, s, m, hom):
     stride = 16 if hom else 9
     a = a[s * stride : (s + m) * stride]{slices}
-    nb = 0
+    nb = FLAG
     for i in range(m):{_READ_ROTATION}{body}
     return nb
 """
     conv = ", ".join(floats) + " = " + ", ".join(f"F({p})" for p in floats)
+    call = f"(a, {params}, s, m, "
     loop = (
         f"""(a, n, {params}):
     {conv}
@@ -293,101 +458,42 @@ def blocked(name: str, block: str) -> tuple[str, str]:
         s = blk * BLOCK
         m = min(BLOCK, n - s)
         nb = 0
+        if hom:
 """
-        + _flagged(f"nb = {block}(a, {params}, s, m, hom)", (*flags, "hom"), "        ")
+        + _flagged(f"nb = {block}_h{call}True)", flags, "            ")
+        + "        else:\n"
+        + _flagged(f"nb = {block}{call}False)", flags, "            ")
         + """        bad += nb
     return bad
 """
     )
-    return loop, inner
+    return loop, inner.replace("FLAG", "False"), inner.replace("FLAG", "0")
 
 
 #: The loops: signature and body (the ``def name_s`` is added by :func:`source`). Each
 #: returns the number of poses that the NumPy path must see (its checks, its rescaling).
 LOOPS = {
-    "trinv": """(a, out):
-    bad = 0
-    for i in prange(a.shape[0]):
-        t = 0.0
-        for j in range(4):
-            for m in range(4):
-                t += a[i, j, m]
-        if not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _inverse_entries("""
-    + _top("a")
+    "angvec": _soa_loop(
+        "th, v, out, f, lo, hi",
+        "f, lo, hi",
+        ["F(th[s + j]) * f", "F(v[s + j, 0])", "F(v[s + j, 1])", "F(v[s + j, 2])"],
+        "angvec_b(u, w, m, lo, hi)",
+    ),
+    # one transform (or rotation) a for all the points: its entries read once, a loop
+    # over contiguous points that LLVM vectorises
+    "homtrans1": """(a, p, out):
+    r = ("""
+    + ", ".join(f"F(a[{r}, {c}])" for r in range(3) for c in range(3))
     + """)
-        for j in range(16):
-            out[i, j // 4, j % 4] = e[j]
-    return bad
-""",
-    "compose": """(a, b, out):
-    for i in prange(a.shape[0]):
-        e = product_entries("""
-    + _top("a")
-    + ", "
-    + _top("b")
-    + """)
-        for j in range(12):
-            out[i, j // 4, j % 4] = e[j]
-        out[i, 3, 0], out[i, 3, 1], out[i, 3, 2], out[i, 3, 3] = 0.0, 0.0, 0.0, 1.0
-    return 0
-""",
-    "q2r": """(a, out, lo, hi):
-    lo, hi = F(lo), F(hi)
-    bad = 0
-    for i in prange(a.shape[0]):
-        w, x, y, z = F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3])
-        n2 = w * w + x * x + y * y + z * z
-        if not (lo <= n2 <= hi):
-            bad += 1
-            continue
-        e = r_entries(w, x, y, z, F(2.0) / n2)
-        for j in range(9):
-            out[i, j // 3, j % 3] = e[j]
-    return bad
-""",
-    "qqmul": """(a, b, out):
-    bad = 0
-    for i in prange(a.shape[0]):
-        p = (F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3]))
-        q = (F(b[i, 0]), F(b[i, 1]), F(b[i, 2]), F(b[i, 3]))
-        t = p[0] + p[1] + p[2] + p[3] + q[0] + q[1] + q[2] + q[3]
-        if not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _hamilton(p, q)
-        for j in range(4):
-            out[i, j] = e[j]
-    return bad
-""",
-    "angvec": """(th, v, out, f, lo, hi):
-    f, lo, hi = F(f), F(lo), F(hi)
-    n = v.shape[0]
-    bad = 0
-    for blk in prange((n + SOA_BLOCK - 1) // SOA_BLOCK):
-        s = blk * SOA_BLOCK
-        m = min(SOA_BLOCK, n - s)
-        u = np.empty((4, SOA_BLOCK), out.dtype)
-        w = np.empty((9, SOA_BLOCK), out.dtype)
-        for j in range(m):
-            u[0, j] = F(th[s + j]) * f
-            u[1, j], u[2, j], u[3, j] = F(v[s + j, 0]), F(v[s + j, 1]), F(v[s + j, 2])
-        bad += angvec_b(u, w, m, lo, hi)"""
-    + _WRITE_BACK,
-    "homtrans": """(a, p, out):
-    for i in prange(p.shape[0]):
-        x, y, z = F(p[i, 0]), F(p[i, 1]), F(p[i, 2])
-        e = rotated_point("""
-    + _reads("a")
-    + """, x, y, z)
-        if a.shape[2] == 4:
-            for j in range(3):
-                out[i, j] = e[j] + F(a[i, j, 3])
-        else:
-            for j in range(3):
-                out[i, j] = e[j]
+    if a.shape[0] == 4:
+        t0, t1, t2 = F(a[0, 3]), F(a[1, 3]), F(a[2, 3])
+        for i in prange(p.shape[0]):
+            e = rotated_point(r, F(p[i, 0]), F(p[i, 1]), F(p[i, 2]))
+            out[i, 0], out[i, 1], out[i, 2] = e[0] + t0, e[1] + t1, e[2] + t2
+    else:
+        for i in prange(p.shape[0]):
+            e = rotated_point(r, F(p[i, 0]), F(p[i, 1]), F(p[i, 2]))
+            out[i, 0], out[i, 1], out[i, 2] = e[0], e[1], e[2]
     return 0
 """,
     "trexp": """(a, out, lo, hi):
@@ -414,22 +520,6 @@ LOOPS = {
             e = hom_entries(e, t)
             for j in range(16):
                 out[i, j // 4, j % 4] = e[j]
-    return bad
-""",
-    "qvmul": """(a, b, out, lo, hi):
-    lo, hi = F(lo), F(hi)
-    bad = 0
-    for i in prange(a.shape[0]):
-        q = (F(a[i, 0]), F(a[i, 1]), F(a[i, 2]), F(a[i, 3]))
-        v = (F(b[i, 0]), F(b[i, 1]), F(b[i, 2]))
-        n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]
-        t = v[0] + v[1] + v[2]
-        if not (lo <= n2 <= hi) or not (t - t == 0.0):
-            bad += 1
-            continue
-        e = _rotate(q, v, F(2.0) / n2)
-        for j in range(3):
-            out[i, j] = e[j]
     return bad
 """,
 }

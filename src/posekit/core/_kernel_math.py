@@ -7,27 +7,24 @@ turns them into selects): :mod:`posekit.core._kernel_source` copies them into th
 as it copies the formula functions, and a loop calling them vectorises. :func:`atan2` and
 :func:`hypot` compute in the kernel's float type (their constants exist in float32 too);
 the sine and cosine (:data:`FLOAT64`) keep their literals and constants in float64: a
-float32 kernel computes them in float64 and rounds the results once. The kernels pass
+float32 kernel computes them in float64 and rounds the results once. Where float32 needs
+less (atan2's series, the sine's reduction and series), a function tests
+:func:`_float32`, a constant in a kernel. The kernels pass
 them finite numbers only (a pose with a NaN or infinite entry, or an angle beyond
 :data:`LIMIT`, is counted and handed to the NumPy path, which uses libm); a NaN gives NaN.
 
 atan2, hypot
 ------------
 :func:`atan2` and :func:`hypot` are within 1.5 ulp (proven in their docstrings; measured:
-1 ulp) for every finite input.
-
-Plain Python on floats, branch-free (conditional expressions only, no loops), so that
-numba inlines them and LLVM vectorises the loop that calls them (libm's ``sin``/``cos``
-are scalar calls that no loop vectorises; PyPI's llvmlite has no SVML).
-:mod:`posekit.core._kernel_source` copies them into the kernels as it copies the formula
-functions, but keeps their literals and constants in float64: a float32 kernel computes
-them in float64 and rounds the results once.
+1 ulp) for every finite input, in float64 and in float32.
 
 sin, cos
 --------
 :func:`sincos` gives ``(sin x, cos x)`` for ``|x| <= LIMIT`` (``2**20``) within 1 ulp;
 the kernels count a pose with an angle beyond ``LIMIT`` (or not finite) as one the NumPy
-path computes, with libm. The bound:
+path computes, with libm. A float32 kernel takes :func:`_sincos_narrow`: a two-part
+reduction and shorter series in float64, within ``0.5 + 2**-12`` ulp of float32 once
+rounded (its docstring has the bound). The bound of :func:`sincos`:
 
 - *Reduction.* ``k = rint(x 2/π)`` (the ``1.5·2**52`` shift rounds ties to even), so
   ``|k| < 2**20`` and ``|r| <= π/4 + 2**-31`` for ``r = x - k π/2``. ``π/2 = P1 + P2 + P3
@@ -63,7 +60,23 @@ import math
 from typing import Any
 
 #: The functions a float32 kernel computes in float64 (the reduction by π/2 needs it).
-FLOAT64 = frozenset({"sincos", "sin", "cos", "_two_sum", "_poly8"})
+FLOAT64 = frozenset(
+    {
+        *("sincos", "sin", "cos", "_two_sum", "_poly8", "_poly5"),
+        *("_sincos_narrow", "_quadrant", "_float32"),
+    }
+)
+#: The kernel's float type. A kernel module defines its own (``float`` or ``np.float32``);
+#: plain Python computes in float64.
+F = float
+
+
+def _float32() -> bool:
+    """Whether the kernel computes in float32 (1e-50 rounds to 0 there only): a constant
+    test, with which a function takes the shorter path float32 needs (numba compiles both
+    branches, LLVM keeps one)."""
+    return F(1e-50) == 0.0
+
 
 # -- atan2, hypot ------------------------------------------------------------------------
 
@@ -115,24 +128,27 @@ def atan2(y: float, x: float) -> float:
     Method: ``t = lo / hi`` in [0, 1] (``lo, hi`` = the smaller and larger of ``|x|, |y|``),
     ``atan(t) = atan(c) + atan(u)``, ``u = (t - c) / (1 + c t) = (lo - c hi) / (hi + c lo)``
     with ``c = k / 4`` (``k = 0`` for ``t <= 3/16``, else the nearest), so ``|u| <= 3/16``
-    (``<= 1/8`` for ``k >= 1``); ``atan(u)`` by its Taylor series to ``u^25``; then the
-    octant: ``±(B ± (atan(c) + atan(u)))`` with ``B`` in {0, π/2, π}, the sign of ``y``
-    copied (so zeros of both signs give what ``math.atan2`` gives).
+    (``<= 1/8`` for ``k >= 1``); ``atan(u)`` by its Taylor series to ``u^25`` (``u^11`` in
+    float32); then the octant: ``±(B ± (atan(c) + atan(u)))`` with ``B`` in {0, π/2, π},
+    the sign of ``y`` copied (so zeros of both signs give what ``math.atan2`` gives).
 
     Error (float64, ``ε = 2^-53``): the numerator is exact (``lo - hi/4``, ``lo - hi/2``,
     ``lo - hi`` by Sterbenz, their operands within a factor 2; ``(lo - hi) + hi/4`` for
     ``c = 3/4`` likewise), the denominator and the division round (relative ``2ε``; ``ε``
     for ``k = 0``, where the denominator is ``hi``). The series' remainder is below
-    ``|u| (3/16)^24 / 25 < 2^-62 |u|``, its rounding below ``ε |u| / 85``. ``atan(c)``, π/2
+    ``|u| (3/16)^24 / 25 < 2^-62 |u|``; its rounding (Estrin's scheme: at most ``6ε``
+    relative on ``p``, ``|u p| < 0.0118 |u|``) below ``ε |u| / 12``. ``atan(c)``, π/2
     and π are kept to about 77 bits (hi + lo) and added by exact Fast2Sum steps, so the
     result carries one final rounding (0.5 ulp) plus ``2ε |u|``. For ``k = 0`` that is
     ``0.5 ulp(u) <= 1 ulp`` of the result; for ``k >= 1`` ``|u| / atan(t) <= 0.33``
     (at ``t = 3/16`` and ``3/8``), ``<= 0.5 ulp``; the constant offset ``B`` only makes the
-    result larger. Hence < 1.5 ulp (+ 2^-60 relative); measured (tests/test_kernel_math.py,
-    10^6 random and 2176 adversarial inputs): at most 1 ulp from ``math.atan2`` (2.6% of
-    random inputs 1 ulp apart), in float64 and float32. Inputs below 2^-100 or above
-    2^100 are first scaled by 2^60 or 2^-60
-    (exact; it keeps ``hi / 4`` and ``hi + c lo`` away from underflow and overflow).
+    result larger. Hence < 1.5 ulp (+ 2^-60 relative). In float32 (``ε = 2^-24``) the
+    series stops at ``u^11`` (remainder below ``|u| (3/16)^10 / 13 < 2^-27.9 |u|``), the
+    same argument holds. Measured (tests/test_kernel_math.py, 10^6 random and 2176
+    adversarial inputs): at most 1 ulp from ``math.atan2`` (2.6% of random inputs 1 ulp
+    apart), in float64 and float32. Inputs below 2^-100 or above 2^100 are first scaled
+    by 2^60 or 2^-60 (exact; it keeps ``hi / 4`` and ``hi + c lo`` away from underflow
+    and overflow).
 
     Examples
     --------
@@ -160,9 +176,15 @@ def atan2(y: float, x: float) -> float:
     ch = _A4H if k4 else (_A3H if k3 else (_A2H if k2 else (_A1H if k1 else 0.0)))
     cl = _A4L if k4 else (_A3L if k3 else (_A2L if k2 else (_A1L if k1 else 0.0)))
     z = u * u
-    p = _T[10] + z * _T[11]
-    p = _T[5] + z * (_T[6] + z * (_T[7] + z * (_T[8] + z * (_T[9] + z * p))))
-    p = z * (_T[0] + z * (_T[1] + z * (_T[2] + z * (_T[3] + z * (_T[4] + z * p)))))
+    z2 = z * z
+    if _float32():  # the series to u^11
+        p = z * ((_T[0] + z * _T[1]) + z2 * ((_T[2] + z * _T[3]) + z2 * _T[4]))
+    else:  # Estrin's scheme: a shorter chain of dependent operations than Horner's
+        b0 = (_T[0] + z * _T[1]) + z2 * (_T[2] + z * _T[3])
+        b1 = (_T[4] + z * _T[5]) + z2 * (_T[6] + z * _T[7])
+        b2 = (_T[8] + z * _T[9]) + z2 * (_T[10] + z * _T[11])
+        z4 = z2 * z2
+        p = z * ((b0 + z4 * b1) + (z4 * z4) * b2)
     r = ch + u  # Fast2Sum: ch = 0 or ch >= |u|
     tail = ((ch - r) + u) + (u * p + cl)
     xneg = math.copysign(1.0, x) < 0.0
@@ -241,8 +263,47 @@ def _poly8(z: float, c: tuple[float, ...]) -> float:
     return c[0] + z * p
 
 
+def _poly5(z: float, c: tuple[float, ...]) -> float:
+    """``c[0] + c[1] z + ... + c[4] z⁴`` by Horner's rule, written out."""
+    return c[0] + z * (c[1] + z * (c[2] + z * (c[3] + z * c[4])))
+
+
+def _quadrant(x: float, k: float, s: float, c: float) -> tuple[float, float]:
+    """``(sin x, cos x)`` from those of ``r = x - k π/2``: swapped and negated by ``k mod 4``;
+    ``(x, 1.0)`` for ``|x| < 2**-27`` (both correctly rounded, ``sin(-0.0) = -0.0``)."""
+    q = k - 4.0 * ((k * 0.25 + _SHIFT) - _SHIFT)  # k mod 4, as -2 (or 2), -1, 0, 1
+    odd = q == 1.0 or q == -1.0
+    u = c if odd else s
+    v = s if odd else c
+    u = -u if q < 0.0 or q > 1.5 else u
+    v = -v if q > 0.5 or q < -1.5 else v
+    tiny = abs(x) < _TINY
+    return (x if tiny else u), (1.0 if tiny else v)
+
+
+def _sincos_narrow(x: float) -> tuple[float, float]:
+    """``(sin x, cos x)`` of a float32 ``x`` with ``|x| <= LIMIT``, in float64, to a relative
+    error below ``2**-36`` (rounded to float32: within ``0.5 + 2**-12`` ulp).
+
+    ``x - k P1`` is exact as in :func:`sincos`; ``π/2 - P1`` rounded to a double
+    (``_PIO2_2 + _PIO2_3``, relative error ``2**-53``) times ``|k| < 2**20`` and the
+    subtraction leave ``r`` an absolute error below ``2**-66 + 2**-53 |r|``: relative
+    ``< 2**-38`` as ``|r| >= 2**-27.83`` for every float32 ``x`` up to LIMIT (at
+    x = 252.89821, ``k = 161``; tests/test_kernel_sincos.py enumerates every k). Taylor
+    series to ``r¹¹`` and ``r¹²`` on ``|r| <= π/4 + 2**-31``: truncation below
+    ``2**-36.7 |sin r|`` and ``2**-40 cos r``; their rounding a few ``2**-53``.
+    """
+    k = (x * _INV_PIO2 + _SHIFT) - _SHIFT
+    r = (x - k * _PIO2_1) - k * (_PIO2_2 + _PIO2_3)
+    z = r * r
+    s = r + r * z * _poly5(z, _SIN)
+    c = 1.0 - 0.5 * z + z * z * _poly5(z, _COS)
+    return _quadrant(x, k, s, c)
+
+
 def sincos(x: float) -> tuple[float, float]:
-    """``(sin x, cos x)`` within 1 ulp for ``|x| <= LIMIT`` (the module's bound).
+    """``(sin x, cos x)`` within 1 ulp for ``|x| <= LIMIT`` (the module's bound); in a
+    float32 kernel :func:`_sincos_narrow`'s shorter reduction and series, rounded once.
 
     Examples
     --------
@@ -250,6 +311,9 @@ def sincos(x: float) -> tuple[float, float]:
     >>> abs(s - math.sin(1.0)) <= 1e-16 and abs(c - math.cos(1.0)) <= 1e-16
     True
     """
+    if _float32():
+        sn, cn = _sincos_narrow(x)
+        return sn, cn
     k = (x * _INV_PIO2 + _SHIFT) - _SHIFT
     s1, e1 = _two_sum(x - k * _PIO2_1, -(k * _PIO2_2))
     s2, e2 = _two_sum(s1, -(k * _PIO2_3))
@@ -259,14 +323,8 @@ def sincos(x: float) -> tuple[float, float]:
     hz = 0.5 * z
     w = 1.0 - hz
     c = w + (((1.0 - w) - hz) + (z * z * _poly8(z, _COS) - r * lo))
-    q = k - 4.0 * ((k * 0.25 + _SHIFT) - _SHIFT)  # k mod 4, as -2 (or 2), -1, 0, 1
-    odd = q == 1.0 or q == -1.0
-    u = c if odd else s
-    v = s if odd else c
-    u = -u if q < 0.0 or q > 1.5 else u
-    v = -v if q > 0.5 or q < -1.5 else v
-    tiny = abs(x) < _TINY
-    return (x if tiny else u), (1.0 if tiny else v)
+    u, v = _quadrant(x, k, s, c)
+    return u, v
 
 
 def sin(x: float) -> float:

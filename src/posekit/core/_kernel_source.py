@@ -22,7 +22,20 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from ._kernel_loops import BLOCK, BLOCKED, INNER, LOOPS, MATRIX, MATRIX_BLOCK, SOA_BLOCK, blocked
+from ._kernel_loops import (
+    BLOCK,
+    BLOCKED,
+    ELEMENTARY,
+    ELEMENTARY_BLOCK,
+    FLAT,
+    INNER,
+    LOOPS,
+    MATRIX,
+    MATRIX_BLOCK,
+    SOA_BLOCK,
+    blocked,
+    flat,
+)
 
 
 def load(text: str) -> Any:
@@ -69,6 +82,7 @@ def _formulas() -> list[Any]:
     return [
         transforms._inverse_entries,
         transforms.product_entries,
+        transforms.rotation_product_entries,
         transforms.rotated_point,
         angvec.rodrigues_axis,
         angvec.quaternion_angvec,
@@ -84,6 +98,7 @@ def _formulas() -> list[Any]:
         lie._vmul,
         lie._so3_log,
         lie._d,
+        *rotations.ELEMENTARY_ANGLE.values(),
         rotations.skew_entries,
         rotations.hom_entries,
     ]
@@ -92,9 +107,9 @@ def _formulas() -> list[Any]:
 def _vectorised() -> list[Any]:
     """The formulas that vectorised loops over angles call (besides the plans' ``matrix``):
     with the sine and cosine of :mod:`~posekit.core._kernel_math` (:data:`VECTOR`)."""
-    from . import angvec
+    from . import angvec, rotations
 
-    return [angvec.rodrigues_axis]
+    return [angvec.rodrigues_axis, *rotations.ELEMENTARY_ANGLE.values()]
 
 
 def _bound() -> list[tuple[Any, str, dict[str, Any]]]:
@@ -157,14 +172,26 @@ def source(float_type: str) -> str:
     names = [k for k in BLOCKED if not k.startswith("ang")] + [f"ang_{seq}" for seq in plans()]
     for name in names:
         spec = name if name in BLOCKED or not name.startswith("ang") else "ang"
-        loop, inner = blocked(spec, f"{name}_block")
+        loop, inner, inner_h = blocked(spec, f"{name}_block")
         bodies[name] = loop
-        body = inner.replace("PLAN", f"extract_{name[4:]}")
-        blocks.append(f"@{_INLINE}\ndef {name}_block{body}")
+        for suffix, text in (("", inner), ("_h", inner_h)):
+            body = text.replace("PLAN", f"extract_{name[4:]}")
+            blocks.append(f"@{_INLINE}\ndef {name}_block{suffix}{body}")
+    for name in FLAT:
+        loop, inner = flat(name, f"{name}_block")
+        bodies[name] = loop
+        blocks.append(f"@{_INLINE}\ndef {name}_block{inner}")
     for seq in plans():
         block = MATRIX_BLOCK.replace("PLAN", f"matrix_{seq}")
         done[f"mat_{seq}_b"] = f"@{_INLINE}\ndef mat_{seq}_b{block}"
         bodies[f"mat_{seq}"] = MATRIX.replace("BLOCKFN", f"mat_{seq}_b")
+    from .rotations import ELEMENTARY_ANGLE
+
+    for axis, f in ELEMENTARY_ANGLE.items():
+        done[f"elem_{axis}_b"] = f"@{_INLINE}\ndef elem_{axis}_b" + ELEMENTARY_BLOCK.replace(
+            "ENTRIES", f.__name__
+        )
+        bodies[f"elem_{axis}"] = ELEMENTARY.replace("BLOCKFN", f"elem_{axis}_b")
     loops = [
         f'@njit(cache=True, error_model="numpy"{par})\ndef {name}_{s}{body}'
         for name, body in bodies.items()

@@ -1,13 +1,13 @@
 """Compiled kernels (numba) for the NumPy batch paths: when a batch takes them, and the
 calls (:mod:`posekit.core._kernel_source` generates and compiles them from the formulas).
 
-Kernels run only on a NumPy array of float64 or float32 (the Euler matrices: float64, as
-NumPy's vectorised float32 trigonometry is as fast) with at least :data:`THRESHOLD` poses,
+Kernels run only on a NumPy array of float64 or float32 with at least :data:`THRESHOLD` poses,
 and only if numba is installed (``pip install "posekit[fast]"``); numba is imported
 at the first such call. Environment: ``POSEKIT_KERNELS=off`` disables them,
 ``POSEKIT_KERNELS=always`` uses them from one pose on and requires numba (the test suite's
-second run). Value checks: a kernel reports how many poses fail (not finite, not a
-rotation, a quaternion of unsafe norm); if any does, the caller runs the NumPy path, which
+second run). Value checks: a kernel reports whether any pose fails (not finite, not a
+rotation, a quaternion of unsafe norm: a count of such poses, or of the blocks holding
+one); if any does, the caller runs the NumPy path, which
 raises the error it always raises (or handles the rare case, such as a rescaled norm).
 """
 
@@ -129,8 +129,8 @@ def q2r(q: object) -> Any:
     a = _flat(q, (4,))
     if a is None:
         return None
-    out = np.empty((len(a), 3, 3), a.dtype)
-    if run("q2r", len(a), a, out, *_SAFE[a.dtype]):
+    out = np.empty(len(a) * 9, a.dtype)
+    if run("q2r", len(a), _flat_c(a), len(a), out, *_SAFE[a.dtype]):
         return None
     return out.reshape(*q.shape[:-1], 3, 3)  # type: ignore[attr-defined]
 
@@ -150,8 +150,9 @@ def qqmul(q1: object, q2: object) -> Any:
     ab = _pair(q1, q2, (4,), (4,))
     if ab is None:
         return None
-    out = np.empty((len(ab[0]), 4), ab[0].dtype)
-    if run("qqmul", len(out), *ab, out):
+    n = len(ab[0])
+    out = np.empty(n * 4, ab[0].dtype)
+    if run("qqmul", n, _flat_c(ab[0]), n, _flat_c(ab[1]), out):
         return None
     return out.reshape(q1.shape)  # type: ignore[attr-defined]
 
@@ -161,8 +162,9 @@ def qvmul(q: object, v: object) -> Any:
     ab = _pair(q, v, (4,), (3,))
     if ab is None:
         return None
-    out = np.empty((len(ab[0]), 3), ab[0].dtype)
-    if run("qvmul", len(out), *ab, out, *_SAFE[ab[0].dtype]):
+    n = len(ab[0])
+    out = np.empty(n * 3, ab[0].dtype)
+    if run("qvmul", n, _flat_c(ab[0]), n, _flat_c(ab[1]), out, *_SAFE[ab[0].dtype]):
         return None
     return out.reshape(v.shape)  # type: ignore[attr-defined]
 
@@ -196,6 +198,26 @@ def euler_matrix(
     if run(f"mat_{_seq(p)}", len(a), a, out, f, *order):
         return None
     return out.reshape(*args[0].shape[:-1], n, n)  # type: ignore[attr-defined]
+
+
+def elementary(axis: str, theta: object, unit: object, hom: bool) -> Any:
+    """The rotation about the coordinate axis ``axis`` by the angles ``theta`` ``(...)`` in
+    ``unit`` by the kernel, as ``(..., 3, 3)`` (``hom``: ``(..., 4, 4)``), or None."""
+    if type(theta) is not np.ndarray or theta.ndim == 0 or theta.dtype not in DTYPES:
+        return None
+    if not wanted(theta.size):
+        return None
+    from .._checks import unit_factor
+
+    try:
+        f = unit_factor(unit)
+    except (TypeError, ValueError):
+        return None
+    n = 4 if hom else 3
+    out = np.empty((theta.size, n, n), theta.dtype)
+    if run(f"elem_{axis}", theta.size, theta.reshape(-1), out, f):
+        return None
+    return out.reshape(*theta.shape, n, n)
 
 
 def euler_angles(
@@ -234,25 +256,28 @@ def trinv(T: object) -> Any:
     a = _flat(T, (4, 4))
     if a is None:
         return None
-    out = np.empty_like(a)
-    if run("trinv", len(a), a, out):
+    out = np.empty(a.size, a.dtype)
+    if run("trinv", len(a), _flat_c(a), len(a), out):
         return None
     return out.reshape(T.shape)  # type: ignore[attr-defined]
 
 
 def compose(a: Any, b: Any) -> Any:
-    """``a @ b`` of two batches of rigid transforms ``(..., 4, 4)`` of one shape and dtype
-    (the classes' ``SE3 * SE3``) by the kernel, or None. The values are not checked (the
-    classes hold valid poses). Only from :data:`THRESHOLD` poses, also under
-    ``POSEKIT_KERNELS=always``: the product then differs from NumPy's ``a @ b`` by rounding
-    (a few ulp), and smaller batches stay equal to it."""
+    """``a @ b`` of two batches of rigid transforms ``(..., 4, 4)`` or of rotations
+    ``(..., 3, 3)`` of one shape and dtype (the classes' ``SE3 * SE3`` and ``SO3 * SO3``)
+    by the kernel, or None. The values are not checked (the classes hold valid poses).
+    Only from :data:`THRESHOLD` poses, also under ``POSEKIT_KERNELS=always``: the product
+    then differs from NumPy's ``a @ b`` by rounding (a few ulp), and smaller batches stay
+    equal to it."""
     if type(a) is not np.ndarray or a.ndim < 3 or math.prod(a.shape[:-2]) < THRESHOLD:
         return None
-    ab = _pair(a, b, (4, 4), (4, 4))
+    k = a.shape[-1]
+    ab = _pair(a, b, (k, k), (k, k)) if a.shape[-2:] in ((4, 4), (3, 3)) else None
     if ab is None or a.shape != b.shape:
         return None
-    out = np.empty_like(ab[0])
-    run("compose", len(out), *ab, out)
+    n = len(ab[0])
+    out = np.empty(n * k * k, a.dtype)
+    run("compose" if k == 4 else "compose_r", n, _flat_c(ab[0]), n, _flat_c(ab[1]), out)
     return out.reshape(a.shape)
 
 
@@ -305,19 +330,26 @@ def tr2angvec(R: object, unit: object, check: object, atol: object) -> Any:
 
 def homtrans(T: object, points: object) -> Any:
     """:func:`~posekit.homtrans` of N transforms (or rotations) and N points of one dtype by
-    the kernel, or None. One transform and N points: the transform is broadcast (a view,
-    nothing copied)."""
+    the kernel, or None. One transform and N points: a loop that reads the transform
+    once."""
     if type(T) is not np.ndarray or T.ndim < 2 or T.shape[-2:] not in ((4, 4), (3, 3)):
         return None
     if T.ndim == 2:
-        if type(points) is not np.ndarray or points.ndim < 2 or points.shape[-1] != 3:
+        if type(points) is not np.ndarray or points.ndim < 2 or points.dtype != T.dtype:
             return None
-        T = np.broadcast_to(T, (*points.shape[:-1], *T.shape))
+        p = _flat(points, (3,))
+        if p is None:
+            return None
+        o1 = np.empty((len(p), 3), T.dtype)
+        run("homtrans1", len(p), T, np.ascontiguousarray(p), o1)
+        return o1.reshape(points.shape)
     ab = _pair(T, points, T.shape[-2:], (3,))
     if ab is None:
         return None
-    out = np.empty((len(ab[1]), 3), T.dtype)
-    run("homtrans", len(out), *ab, out)
+    n = len(ab[1])
+    out = np.empty(n * 3, T.dtype)
+    name = "homtrans" if T.shape[-1] == 4 else "homtrans_r"
+    run(name, n, _flat_c(ab[0]), n, _flat_c(ab[1]), out)
     return out.reshape(points.shape)  # type: ignore[attr-defined]
 
 
@@ -355,7 +387,8 @@ def trlog(T: object, twist: object, check: object, atol: object) -> Any:
 
 
 def run(name: str, n: int, *args: Any) -> int:
-    """Run kernel ``name`` over ``n`` poses (serial or threaded); the count of bad poses."""
+    """Run kernel ``name`` over ``n`` poses (serial or threaded); nonzero if a pose is bad
+    (the count of bad poses, or of blocks holding one)."""
     module = _module(args[0].dtype.itemsize == 4)
     loop = getattr(module, f"{name}_{'p' if n >= PARALLEL else 's'}")
     return int(loop(*args))

@@ -367,12 +367,6 @@ def any_args(*args: Any, **kwargs: Any) -> bool:
     return True
 
 
-def float64_args(*args: Any, **kwargs: Any) -> bool:
-    """The ``kernel`` test of :func:`blockwise` for kernels used on float64 only (the Euler
-    angles: on float32, NumPy's vectorised trigonometry is as fast)."""
-    return any(type(a) is np.ndarray and a.dtype == F64 for a in args)
-
-
 def same_batch(a: Any, b: Any, *args: Any, **kwargs: Any) -> bool:
     """The ``kernel`` test of :func:`blockwise` for two arrays with one batch shape and
     dtype (the kernels do not broadcast)."""

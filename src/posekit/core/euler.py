@@ -50,10 +50,10 @@ from ._ops import (
     ArrayOps,
     Ops,
     ScalarOps,
+    any_args,
     assemble,
     blockwise,
     entries,
-    float64_args,
     generic_in,
     single_entries,
     stack_last,
@@ -378,7 +378,7 @@ def _x_eul2tr(xp: Any, *angles: object, unit: str = "rad") -> Any:
     return _x_eul2r(xp, *angles, unit=unit, hom=True)
 
 
-@blockwise((1,), generic=_x_eul2r, kernel=float64_args)
+@blockwise((1,), generic=_x_eul2r, kernel=any_args)
 def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from ZYZ Euler angles: ``R = Rz(φ) Ry(θ) Rz(ψ)``.
 
@@ -403,7 +403,7 @@ def eul2r(*angles: object, unit: str = "rad") -> FloatArray:
     return _eul(angles, unit, False)
 
 
-@blockwise((1,), generic=_x_eul2tr)
+@blockwise((1,), generic=_x_eul2tr, kernel=any_args)
 def eul2tr(*angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform from ZYZ Euler angles: ``[[Rz(φ) Ry(θ) Rz(ψ), 0], [0, 1]]``.
 
@@ -492,7 +492,7 @@ def _x_tr2eul(xp: Any, R: object, flip: bool, unit: str, check: object, atol: ob
     return x_angles_out(ops, a, b, c, unit)
 
 
-@blockwise((2, None, None, None, None), generic=_x_tr2eul, kernel=float64_args)
+@blockwise((2, None, None, None, None), generic=_x_tr2eul, kernel=any_args)
 def _tr2eul(R: object, flip: bool, unit: str, check: object, atol: object) -> FloatArray:
     k = _kernels.euler_angles(ZYZ, R, False, (0, 1, 2), unit, (check, atol), flip)
     if k is not None:
@@ -540,7 +540,7 @@ def _x_euler2tr(xp: Any, seq: str, *angles: object, unit: str = "rad") -> Any:
     return _x_euler2r(xp, seq, *angles, unit=unit, hom=True)
 
 
-@blockwise((None, 1), generic=_x_euler2r, kernel=float64_args)
+@blockwise((None, 1), generic=_x_euler2r, kernel=any_args)
 def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Rotation matrix from the angles of any Euler/Cardan sequence (scipy's rule).
 
@@ -568,7 +568,7 @@ def euler2r(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     return _euler(seq, angles, unit, False)
 
 
-@blockwise((None, 1), generic=_x_euler2tr)
+@blockwise((None, 1), generic=_x_euler2tr, kernel=any_args)
 def euler2tr(seq: str, *angles: object, unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[euler2r(seq, a, b, c), 0], [0, 1]]``.
 
@@ -604,7 +604,7 @@ def _x_tr2euler(
     return x_angles_out(ops, a, b, c, unit)
 
 
-@blockwise((2, None), generic=_x_tr2euler, kernel=float64_args)
+@blockwise((2, None), generic=_x_tr2euler, kernel=any_args)
 def tr2euler(
     R: object, seq: str, unit: str = "rad", *, check: bool = True, atol: float | None = None
 ) -> FloatArray:

@@ -33,8 +33,11 @@ from .._checks.poses import (
     rotations_ok,
     single_rotation_ok,
 )
+from . import _kernels
 from ._ops import (
     LAZY,
+    ArrayOps,
+    any_args,
     assemble,
     blockwise,
     cols,
@@ -67,6 +70,26 @@ def _rz(c: Any, s: Any) -> tuple[Any, ...]:
 ELEMENTARY = {"x": _rx, "y": _ry, "z": _rz}
 
 
+def rx_entries(t: Any, ops: Any) -> tuple[Any, ...]:
+    """The nine entries of ``Rx(t)`` (row-major), with ``ops``' cosine and sine."""
+    return _rx(ops.cos(t), ops.sin(t))
+
+
+def ry_entries(t: Any, ops: Any) -> tuple[Any, ...]:
+    """The nine entries of ``Ry(t)`` (row-major), with ``ops``' cosine and sine."""
+    return _ry(ops.cos(t), ops.sin(t))
+
+
+def rz_entries(t: Any, ops: Any) -> tuple[Any, ...]:
+    """The nine entries of ``Rz(t)`` (row-major), with ``ops``' cosine and sine."""
+    return _rz(ops.cos(t), ops.sin(t))
+
+
+#: The entries of the rotation about each axis by an angle (the batch paths' formulas,
+#: which the compiled kernels copy).
+ELEMENTARY_ANGLE = {"x": rx_entries, "y": ry_entries, "z": rz_entries}
+
+
 def hom_entries(r: tuple[Any, ...] | list[Any], t: tuple[Any, ...]) -> tuple[Any, ...]:
     """The 16 entries of ``[[R, t], [0, 1]]`` from the 9 of R and the 3 of t."""
     return (*r[0:3], t[0], *r[3:6], t[1], *r[6:9], t[2], 0.0, 0.0, 0.0, 1.0)
@@ -93,17 +116,19 @@ def elementary(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
 def _x_elementary(xp: Any, axis: str, theta: object, unit: str, hom: bool) -> Any:
     f = unit_factor(unit)
     ta, ops = generic_in(theta, xp, "theta", ())
-    ta = ta * f
-    e = ELEMENTARY[axis](ops.cos(ta), ops.sin(ta))
+    e = ELEMENTARY_ANGLE[axis](ta * f, ops)
     if hom:
         return ops.out(ops.assemble(hom_entries(e, (0.0, 0.0, 0.0)), 4), 2)
     return ops.out(ops.assemble(e, 3), 2)
 
 
-@blockwise((None, 0, None, None), generic=_x_elementary)
+@blockwise((None, 0, None, None), generic=_x_elementary, kernel=any_args)
 def _elementary_batch(axis: str, theta: object, unit: str, hom: bool) -> FloatArray:
+    k = _kernels.elementary(axis, theta, unit, hom)
+    if k is not None:
+        return k
     ta = as_real(theta, "theta") * unit_factor(unit)
-    e = ELEMENTARY[axis](np.cos(ta), np.sin(ta))
+    e = ELEMENTARY_ANGLE[axis](ta, ArrayOps)
     if hom:
         return assemble(hom_entries(e, (0.0, 0.0, 0.0)), ta.shape, 4, ta.dtype)
     return assemble(e, ta.shape, 3, ta.dtype)

@@ -19,7 +19,7 @@ import numpy as np
 
 from .._checks import FloatArray, unit_factor
 from . import _kernels
-from ._ops import ScalarOps, blockwise, float64_args, single_entries
+from ._ops import ScalarOps, any_args, blockwise, single_entries
 from .euler import (
     TOL64,
     XYZ,
@@ -81,7 +81,7 @@ def _x_tr2rpy(xp: Any, R: object, xyz: bool, unit: str, check: object, atol: obj
     return x_angles_out(ops, roll, pitch, yaw, unit)
 
 
-@blockwise((1,), generic=_x_rpy2r, kernel=float64_args)
+@blockwise((1,), generic=_x_rpy2r, kernel=any_args)
 def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Rotation matrix from roll, pitch and yaw.
 
@@ -116,7 +116,7 @@ def rpy2r(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     return _rpy(angles, order, unit, False)
 
 
-@blockwise((1,), generic=_x_rpy2tr)
+@blockwise((1,), generic=_x_rpy2tr, kernel=any_args)
 def rpy2tr(*angles: object, order: str = "xyz", unit: str = "rad") -> FloatArray:
     """Homogeneous transform ``[[rpy2r(roll, pitch, yaw, order), 0], [0, 1]]``.
 
@@ -195,7 +195,7 @@ def tr2rpy(
     return _tr2rpy(R, xyz, unit, check, atol)
 
 
-@blockwise((2, None, None, None, None), generic=_x_tr2rpy, kernel=float64_args)
+@blockwise((2, None, None, None, None), generic=_x_tr2rpy, kernel=any_args)
 def _tr2rpy(R: object, xyz: bool, unit: str, check: object, atol: object) -> FloatArray:
     p, zero_last, order = (XYZ, False, (0, 1, 2)) if xyz else (_ZYX, True, (2, 1, 0))
     k = _kernels.euler_angles(p, R, zero_last, order, unit, (check, atol))

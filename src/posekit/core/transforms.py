@@ -359,6 +359,24 @@ def rotated_point(r: Any, x: Any, y: Any, z: Any) -> tuple[Any, Any, Any]:
     )
 
 
+def rotation_product_entries(a: Any, b: Any) -> tuple[Any, ...]:
+    """The nine entries of ``R1 R2`` from those of two rotations (row-major): the product
+    the batched compiled kernel of ``SO3 * SO3`` computes (the NumPy path is ``a @ b``)."""
+    a11, a12, a13, a21, a22, a23, a31, a32, a33 = a
+    b11, b12, b13, b21, b22, b23, b31, b32, b33 = b
+    return (
+        a11 * b11 + a12 * b21 + a13 * b31,
+        a11 * b12 + a12 * b22 + a13 * b32,
+        a11 * b13 + a12 * b23 + a13 * b33,
+        a21 * b11 + a22 * b21 + a23 * b31,
+        a21 * b12 + a22 * b22 + a23 * b32,
+        a21 * b13 + a22 * b23 + a23 * b33,
+        a31 * b11 + a32 * b21 + a33 * b31,
+        a31 * b12 + a32 * b22 + a33 * b32,
+        a31 * b13 + a32 * b23 + a33 * b33,
+    )
+
+
 def product_entries(a: Any, b: Any) -> tuple[Any, ...]:
     """The top three rows of ``A B = [[R1 R2, R1 t2 + t1], [0, 1]]`` from those of two rigid
     transforms (twelve entries each, row-major): the product the batched compiled kernel
