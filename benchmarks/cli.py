@@ -11,7 +11,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import accuracy, backends, backends_libs, cases_batch, cases_single, machine
+from . import accuracy, allocator, backends, backends_libs, cases_batch, cases_single, machine
 from .registry import LABELS, LIBS, Case
 from .report import Run, as_json, markdown
 from .runner import Result, run_case, run_sweep
@@ -118,6 +118,7 @@ def _progress(results: Sequence[Result]) -> str:
 
 def execute(args: argparse.Namespace) -> Run:
     settings = QUICK if args.quick else FULL
+    allocator.pin()  # before the first timed call: every variant under the same setting
     patterns = [s.strip() for s in args.only.split(",")] if args.only else []
     start = time.perf_counter()
     run = Run(

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import allocator
 from .registry import LABELS, LIBS, distribution, unavailable, version
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -101,6 +102,7 @@ def rows(libs: tuple[str, ...]) -> list[tuple[str, str]]:
         ("numpy", np.__version__),
         ("BLAS", blas()),
         ("transparent huge pages", hugepages()),
+        ("allocator", allocator.pin()),
         ("load average before", load()),
     ]
     for name in BLAS_ENV:

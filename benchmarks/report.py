@@ -68,7 +68,12 @@ READING = """\
   the fastest. Per case, *What is timed* at the end lists every column's timed call and
   what was built beforehand.
 - Batches: nanoseconds per element at N poses. A variant whose single call would exceed
-  the cap (a Python loop over poses) runs at a smaller N, shown in the cell.
+  the cap (a Python loop over poses) runs at a smaller N, shown in the cell. Every variant
+  allocates its output in the timed call; glibc's thresholds for large blocks are pinned
+  (the *allocator* row above, `benchmarks/allocator.py`): an output below 32 MiB reuses
+  memory freed by the call before, as in a program calling a conversion in a loop, and a
+  larger one is mapped afresh (and page-faulted) in every call. Unpinned, glibc's choice
+  depends on the run's history, and the same loop measured 2x apart from run to run.
 - Peak extra memory: tracemalloc's peak during one call (NumPy reports its buffers to it)
   minus the size of the result in posekit's layout, as a multiple of that size.
   Allocations a library makes outside Python's and NumPy's allocators are not seen;

@@ -261,3 +261,30 @@ def test_copy_floor_reads_every_input_and_writes_every_output(harness: object, m
     out = approx.prepare(x)()
     assert out.shape == (50, 4)
     np.testing.assert_allclose(out[:, 3], x["R"].reshape(50, 9).sum(axis=1))
+
+
+def test_kernel_bound_stubs_only_atan2(harness: object) -> None:
+    from benchmarks import floors_copy, kernel_bound
+
+    from posekit.core import _kernel_source as ks
+
+    text = ks.source("float")
+    stubbed = kernel_bound._stubbed(text)
+    head = "def _km_atan2(y, x):\n"
+    assert stubbed.count(head + kernel_bound.STUB + "\n\n") == 1
+    # the rest of the text is the kernel's, untouched
+    i = text.index(head)
+    assert stubbed[:i] == text[:i]
+    assert stubbed.endswith(text[text.index("\n\n", i + len(head)) :])
+    row = {"dtype": "float64", "threads": 2, "width": "256-bit (ymm)"}
+    lines = kernel_bound.table([{**row, "floor": 2.0, "kernel": 10.0, "stubbed": 3.0}])
+    assert lines.splitlines()[-1] == (
+        "| float64 | 2 | 256-bit (ymm) | 2.00 | 10.00 | 3.00 | 5.00x | 1.50x | 70% |"
+    )
+    if not floors_copy.numba_here():
+        return
+    rows = kernel_bound.measure(4096, reps=1, rounds=1)
+    assert {r["dtype"] for r in rows} == {"float64", "float32"}
+    for r in rows:
+        assert r["width"] in ("scalar", "256-bit (ymm)", "512-bit (zmm)")
+        assert all(r[k] > 0 for k in ("floor", "kernel", "stubbed"))
