@@ -288,3 +288,17 @@ def test_kernel_bound_stubs_only_atan2(harness: object) -> None:
     for r in rows:
         assert r["width"] in ("scalar", "256-bit (ymm)", "512-bit (zmm)")
         assert all(r[k] > 0 for k in ("floor", "kernel", "stubbed"))
+
+
+def test_allocator_pinned_once_and_said(harness: object) -> None:
+    import platform
+
+    from benchmarks import allocator, machine
+
+    said = allocator.pin()
+    assert allocator.pin() is said  # once per process
+    if platform.libc_ver()[0] == "glibc":
+        assert said.startswith("glibc, pinned: mmap threshold 32 MiB")
+    else:
+        assert "left as it was" in said
+    assert ("allocator", said) in machine.rows(("posekit",))
