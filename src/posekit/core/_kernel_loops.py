@@ -111,6 +111,10 @@ ELEMENTARY_BLOCK = _soa_block(
 #: Poses per block of the blocked loops (:data:`BLOCKED`).
 BLOCK = 1024
 
+#: The params of a blocked or flat loop that a kernel converts to its float type with ``F``
+#: (tolerances, factors, norm bounds); the others are arrays, flags and indices.
+_FLOATS = ("tol", "lock", "g", "f", "lo", "hi")
+
 
 def _flagged(call: str, flags: tuple[str, ...], indent: str) -> str:
     """``call`` under ``if`` statements on the (bool) ``flags``, one copy of it in each of
@@ -407,7 +411,7 @@ def flat(name: str, block: str) -> tuple[str, str]:
     (called ``block``; forceinline: the arrays sliced to the block, so that the index
     ``i`` counts from 0, as LLVM needs), the blocks threaded with ``prange``."""
     params, widths, body = FLAT[name]
-    floats = [p for p in params.split(", ") if p in ("lo", "hi")]
+    floats = [p for p in params.split(", ") if p in _FLOATS]
     conv = "".join(f"\n    {p} = F({p})" for p in floats)
     slices = "".join(f"\n    {a} = {a}[s * {k} : (s + m) * {k}]" for a, k in widths)
     inner = f"""({params}, s, m):{slices}
@@ -438,7 +442,7 @@ def blocked(name: str, block: str) -> tuple[str, str, str]:
     with a ``bool``, where an ``int64`` is the loop's widest type and halves float32's
     vector lanes; a 4x4 loop, which reads every 16th entry, up to 3x slower with it)."""
     params, outs, flags, body = BLOCKED[name]
-    floats = [p for p in params.split(", ") if p in ("tol", "lock", "g", "f", "lo")]
+    floats = [p for p in params.split(", ") if p in _FLOATS]
     slices = "".join(f"\n    {o} = {o}[s * {k} : (s + m) * {k}]" for o, k in outs)
     inner = f"""(a, {params}, s, m, hom):
     stride = 16 if hom else 9

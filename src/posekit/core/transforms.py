@@ -380,23 +380,13 @@ def rotation_product_entries(a: Any, b: Any) -> tuple[Any, ...]:
 def product_entries(a: Any, b: Any) -> tuple[Any, ...]:
     """The top three rows of ``A B = [[R1 R2, R1 t2 + t1], [0, 1]]`` from those of two rigid
     transforms (twelve entries each, row-major): the product the batched compiled kernel
-    of ``SE3 * SE3`` computes (the NumPy path is ``a @ b``)."""
-    a11, a12, a13, a14, a21, a22, a23, a24, a31, a32, a33, a34 = a
-    b11, b12, b13, b14, b21, b22, b23, b24, b31, b32, b33, b34 = b
-    return (
-        a11 * b11 + a12 * b21 + a13 * b31,
-        a11 * b12 + a12 * b22 + a13 * b32,
-        a11 * b13 + a12 * b23 + a13 * b33,
-        a11 * b14 + a12 * b24 + a13 * b34 + a14,
-        a21 * b11 + a22 * b21 + a23 * b31,
-        a21 * b12 + a22 * b22 + a23 * b32,
-        a21 * b13 + a22 * b23 + a23 * b33,
-        a21 * b14 + a22 * b24 + a23 * b34 + a24,
-        a31 * b11 + a32 * b21 + a33 * b31,
-        a31 * b12 + a32 * b22 + a33 * b32,
-        a31 * b13 + a32 * b23 + a33 * b33,
-        a31 * b14 + a32 * b24 + a33 * b34 + a34,
-    )
+    of ``SE3 * SE3`` computes (the NumPy path is ``a @ b``), from
+    :func:`rotation_product_entries` and :func:`rotated_point`."""
+    ra = (a[0], a[1], a[2], a[4], a[5], a[6], a[8], a[9], a[10])
+    rb = (b[0], b[1], b[2], b[4], b[5], b[6], b[8], b[9], b[10])
+    r = rotation_product_entries(ra, rb)
+    t = rotated_point(ra, b[3], b[7], b[11])
+    return (*r[0:3], t[0] + a[3], *r[3:6], t[1] + a[7], *r[6:9], t[2] + a[11])
 
 
 @blockwise((2,), generic=_x_trinv, kernel=any_args)
