@@ -11,7 +11,6 @@ batches, their peak memory is measured in one more call each.
 from __future__ import annotations
 
 import math
-import time
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -38,7 +37,6 @@ class Result:
     n: int = 0  # elements per call (batches)
     number: int = 0  # calls per measurement
     mem: float | None = None  # peak extra memory / output size
-    first: float = 0.0  # seconds of the first (checked) call
     peak: int | None = None  # peak bytes traced during the first call (batches)
 
     @property
@@ -98,11 +96,10 @@ def _nbytes(x: Any) -> int:
 
 @dataclass
 class Outcome:
-    """One checked call of a variant: its timed function, result, duration and memory."""
+    """One checked call of a variant: its timed function, result and memory."""
 
     fn: Timed | None = None
     got: Any = None
-    seconds: float = 0.0
     peak: int | None = None  # bytes, batches only
     error: str = ""
 
@@ -110,9 +107,9 @@ class Outcome:
 class Checker:
     """Inputs, and each variant's first call on them, per batch size (cached).
 
-    The first call of every variant is its correctness check: it is timed (to choose the
-    number of calls per measurement) and, for batches, traced for peak memory. posekit's
-    and the floor's first calls double as the references.
+    The first call of every variant is its correctness check and, for batches, is traced
+    for peak memory (it is not timed: it may compile). posekit's and the floor's first
+    calls double as the references.
     """
 
     def __init__(self, case: Case, runnable: Sequence[Variant]) -> None:
@@ -136,11 +133,9 @@ class Checker:
             try:
                 o.fn = v.prepare(self.inputs(n))
                 if n:
-                    result, o.seconds, o.peak = traced_call(o.fn)
+                    result, _, o.peak = traced_call(o.fn)
                 else:
-                    start = time.perf_counter()
                     result = o.fn()
-                    o.seconds = time.perf_counter() - start
                 o.got = v.read(result)
             except Exception as exc:
                 o.error = _describe(exc)
@@ -211,7 +206,7 @@ def check(checker: Checker, r: Result, n: int) -> Timed | None:
     if o.error:
         r.status, r.detail = "error", o.error
         return None
-    r.first, r.peak = o.seconds, o.peak
+    r.peak = o.peak
     if not v.checked:
         r.detail = "not checked: reads the input and writes the output, no maths"
         return o.fn
@@ -295,10 +290,13 @@ def _run_case(case: Case, settings: Settings, libs: Sequence[str]) -> list[Resul
 
 
 def _time(timed: Sequence[Result], fns: Sequence[Timed], target: float, rounds: int) -> None:
-    """Interleaved rounds; times per element for batches (``r.n`` elements a call)."""
-    numbers = [
-        1 if r.first >= target else calibrate(fn, target) for r, fn in zip(timed, fns, strict=True)
-    ]
+    """Interleaved rounds; times per element for batches (``r.n`` elements a call).
+
+    A variant whose second call already lasts ``target`` is timed one call a measurement;
+    not its first (checked) call, which may hold a one-off cost: numba compiling a kernel
+    (posekit's, the copy floor's) whose cache is cold, which made every kernel case of a
+    run after a change of the kernel source a median of three single calls."""
+    numbers = [1 if once(fn) >= target else calibrate(fn, target) for fn in fns]
     for r, number, times in zip(timed, numbers, interleaved(fns, numbers, rounds), strict=True):
         r.number = number
         r.times = [t / r.n for t in times] if r.n else times

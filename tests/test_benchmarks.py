@@ -302,3 +302,34 @@ def test_allocator_pinned_once_and_said(harness: object) -> None:
     else:
         assert "left as it was" in said
     assert ("allocator", said) in machine.rows(("posekit",))
+
+
+def test_a_slow_first_call_does_not_set_the_calls_per_measurement(harness: object) -> None:
+    """The first (checked) call of a kernel may compile (a cold numba cache): calibration
+    times the calls after it, so a fast variant is still timed many calls a measurement."""
+    import time
+
+    from benchmarks.cases_batch import cases
+    from benchmarks.registry import Variant
+    from benchmarks.runner import Checker, Result, _time, check
+
+    calls = []
+
+    def prepare(x: object) -> object:
+        def fn() -> None:
+            calls.append(None)
+            if len(calls) == 1:
+                time.sleep(0.2)  # longer than the target, as a compilation is
+
+        return fn
+
+    v = Variant("copy", "sleeps once", prepare, read=lambda r: r, checked=False)
+    case = next(c for c in cases() if c.name == "r2q")
+    r = Result(case, v)
+    fn = check(Checker(case, [v]), r, 10)
+    assert fn is not None
+    assert len(calls) == 1
+    r.n = 10
+    _time([r], [fn], 0.05, 3)
+    assert r.number > 1000
+    assert len(r.times) == 3
