@@ -189,7 +189,11 @@ def _markley(M: FloatArray) -> FloatArray:
         "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
         "rotations 180 degrees apart)",
     )
-    m = vecs[..., :, 3]
+    # one power step, M m / |M m|: eigh leaves a few eps in the eigenvector (4.3 eps
+    # measured, OpenBLAS on AMD Zen 3); the step shrinks the error by the ratio of the two
+    # largest eigenvalues (< 1) and rounds to about 1 eps (1.5 measured)
+    m = np.einsum("...ij,...j->...i", M, vecs[..., :, 3])
+    m = m / np.linalg.norm(m, axis=-1, keepdims=True)
     return np.where(m[..., :1] < 0.0, -m, m)
 
 
