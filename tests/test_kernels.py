@@ -102,6 +102,30 @@ def assert_angles(got: np.ndarray, want: np.ndarray, ulps: float) -> None:
     assert d.max() <= ulps * float(np.finfo(want.dtype).eps) * np.pi
 
 
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_angle_loops_at_chunk_and_block_edges(rng, monkeypatch, dtype) -> None:
+    """The angle loops work in chunks of SOA_BLOCK poses inside blocks of BLOCK (their
+    buffers hold a chunk's last values after a short one): every length around the
+    edges agrees with the NumPy path, 3x3 and 4x4, and a bad pose on an edge is the
+    one the error names."""
+    chunk, block = _kernel_loops.SOA_BLOCK, _kernel_loops.BLOCK
+    R = adversarial_rotations(rng)[: block + chunk + 3].astype(dtype)
+    R = R[rng.permutation(len(R))]
+    T = np.tile(np.eye(4, dtype=dtype), (len(R), 1, 1))
+    T[:, :3, :3] = R
+    for n in (1, chunk - 1, chunk, chunk + 1, block - 1, block + 1, block + chunk + 3):
+        for x in (R[:n], T[:n]):
+            assert_angles(*both(monkeypatch, pk.tr2eul, x, flip=True), 8)
+            assert_angles(*both(monkeypatch, pk.tr2rpy, x, order="xyz"), 8)
+            assert_angles(*both(monkeypatch, pk.tr2euler, x, "zxz"), 8)
+    monkeypatch.setenv("POSEKIT_KERNELS", "always")
+    for k in (chunk - 1, chunk, block - 1, block, block + chunk + 2):
+        bad = R.copy()
+        bad[k] *= 1.01
+        with pytest.raises(ValueError, match=rf"\(at batch index \({k},\)\)"):
+            pk.tr2eul(bad)
+
+
 @pytest.mark.parametrize("seq", SEQUENCES)
 def test_euler_sequences(rng, monkeypatch, seq) -> None:
     a = lock_angles(rng, seq)

@@ -197,18 +197,18 @@ class GenericOps:
         a = self.where(a > PI, a - TWO_PI, a)
         return self.where(a <= -PI, a + TWO_PI, a)
 
-    def polar(self, y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
-        """As :class:`ScalarOps`; the radius from its square, the double where at 0."""
+    def polar(self, y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any, Any]:
+        """As :class:`ScalarOps`; the radius from its square, the double where at 0 (the
+        radius 0 there)."""
         n2 = x * x + y * y
         small = n2 <= tol * tol
         n = self.sqrt(self.where(small, 1.0, n2))
-        a = self.where(small, 0.0, self.atan2(self.where(small, 0.0, y), self.where(small, 1.0, x)))
-        a = self.where(a <= -PI, PI, a)
         return (
             self.where(small, 0.0, n),
-            a,
             self.where(small, 1.0, x / n),
             self.where(small, 0.0, y / n),
+            self.where(small, 0.0, y),
+            self.where(small, 1.0, x),
         )
 
     def stack(self, entries: Sequence[Any], axis: int = -1) -> Any:

@@ -13,6 +13,9 @@ and writes the entries.
   gives float32 vectors half their lanes; but see :func:`blocked`).
 - The loops over angles (:data:`MATRIX`, :data:`ELEMENTARY`, ``angvec``) copy a block into
   component-first buffers and run a straight-line inner loop on them.
+- The loops that give Euler and RPY angles (:data:`STAGED`) are blocked loops split at the
+  formulas' ``atan2``: the pairs of a chunk of poses first, then one loop of ``atan2``
+  over them, then the angles.
 - LLVM vectorises all of these. The others skip a counted pose (``continue``).
 
 No maths lives here either.
@@ -159,6 +162,14 @@ INNER = {
     ),
 }
 
+#: The nine rotation entries ``r`` of pose ``i`` of a blocked loop (its first statement).
+_READ_R = (
+    """
+        r = ("""
+    + ", ".join(_at(3 * r + c, 4 * r + c) for r in range(3) for c in range(3))
+    + ")"
+)
+
 #: The start of a blocked loop's pose ``i`` (flat ``a``: 9 or, ``hom``, 16 entries a pose):
 #: ``ok`` is False if an entry is NaN or infinite or, with ``check``, it
 #: is not a rotation to ``tol``; its nine rotation entries are ``r``. With ``check`` the
@@ -166,10 +177,8 @@ INNER = {
 #: norm NaN or infinite, which the test refuses. Pairwise sums test the other entries.
 #: No branch on a value.
 _READ_ROTATION = (
-    """
-        r = ("""
-    + ", ".join(_at(3 * r + c, 4 * r + c) for r in range(3) for c in range(3))
-    + """)
+    _READ_R
+    + """
         t = F(0.0)
         if hom:
             t = """
@@ -214,7 +223,6 @@ _ANGLES_WRITE = _writes(
     3,
     [f"(e[0] if {k} == 0 else (e[1] if {k} == 1 else e[2])) * g" for k in ("i0", "i1", "i2")],
 )
-_ANGLES_BODY = "\n        e = PLAN(r, zero_last, lock)" + _ANGLES_WRITE
 
 #: The loops that read rotations (or transforms), in blocks of :data:`BLOCK` poses:
 #: ``name: (params, outputs, flags, body)``. A kernel is ``name(a, n, *params)`` with
@@ -289,19 +297,73 @@ BLOCKED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]
         else:"""
         + _writes("out", 9, [f"e[{j}]" for j in range(9)]).replace("\n", "\n    "),
     ),
-    # a plan's angles (PLAN: its extract), written in the order i0 i1 i2, times g; flip
-    # (zyz_flip) only in ZYZ's (the one plan that takes it: fewer loops to compile)
-    "ang": (_ANGLES_PARAMS, (("out", "3"),), ("zero_last",), _ANGLES_BODY),
+}
+
+
+#: The loops over rotations that give a plan's angles (``PAIRS``, ``FINISH``: its
+#: ``pairs`` and ``finish``), as :data:`BLOCKED` (``"ang"``; ``"ang_ZYZ"`` also takes
+#: ``flip``, :func:`~posekit.core.euler.zyz_flip`, which ZYZ's alone does: fewer loops to
+#: compile), in three passes over every :data:`SOA_BLOCK` poses of a block: the rotations
+#: read and tested and the three ``(y, x)`` pairs of each written component-first into
+#: ``ys``, ``xs``; one loop of ``atan2`` over the ``3 * SOA_BLOCK`` pairs (contiguous, in
+#: the L1 cache); the angles finished from them and written in the order i0 i1 i2, times
+#: g. The results are those of one pass with the ``atan2`` inline, bit for bit (every
+#: value is computed as before), which was slower: its inner loop, about 980
+#: instructions for four poses on AVX2, spent about 270 of them on spilled values.
+#: Measured against it (N = 1e6, AMD Zen 3, AVX2, ns per pose, 1 and 2 threads):
+#: ``tr2eul`` 45 -> 31 and 33 -> 19 (float64), 29 -> 17 and 15 -> 10 (float32); of 4x4
+#: input, 32 -> 34 and 24 -> 26 (float64: no gain), 25 -> 19 and 16 -> 12 (float32);
+#: ``tr2rpy`` 34 -> 32 and 16 -> 15 (float64), 16 -> 14 and 13 -> 11 (float32). LLVM
+#: vectorises the ``atan2`` pass; the others, whose loads have a stride of 9 or 16,
+#: stay scalar in some of the loops.
+STAGED: dict[str, tuple[str, tuple[tuple[str, str], ...], tuple[str, ...], str]] = {
+    "ang": (_ANGLES_PARAMS, (("out", "3"),), (), ""),
     "ang_ZYZ": (
         _ANGLES_PARAMS,
         (("out", "3"),),
-        ("zero_last", "flip"),
-        _ANGLES_BODY.replace(
-            _ANGLES_WRITE,
-            "\n        if flip:\n            e = zyz_flip(r, e, lock)" + _ANGLES_WRITE,
-        ),
+        (),
+        "\n        if flip:"
+        + _READ_R.replace("\n", "\n    ")
+        + "\n            e = zyz_flip(r, e, lock)",
     ),
 }
+
+#: A block of :data:`STAGED` (``CHUNK``: the function it calls, per :data:`SOA_BLOCK`
+#: poses, on its slice of the arrays: indices from 0, as LLVM needs to vectorise).
+_STAGED_BLOCK = """
+    ys = np.zeros(3 * SOA_BLOCK, out.dtype)
+    xs = np.zeros(3 * SOA_BLOCK, out.dtype)
+    ts = np.empty(3 * SOA_BLOCK, out.dtype)
+    for ch in range((m + SOA_BLOCK - 1) // SOA_BLOCK):
+        c0 = ch * SOA_BLOCK
+        mc = min(SOA_BLOCK, m - c0)
+        ac, oc = a[c0 * stride : (c0 + mc) * stride], out[c0 * 3 : (c0 + mc) * 3]
+        nb = nb | CHUNK(ac, oc, PARAMS, mc, hom, ys, xs, ts)
+    return nb
+"""
+
+#: The three passes of a chunk of :data:`STAGED` (``FINISH_MORE``: what the loop does
+#: after ``FINISH``); the flag ``nb`` as in :data:`BLOCKED`.
+_STAGED_CHUNK = (
+    """
+    stride = 16 if hom else 9
+    nb = FLAG
+    for i in range(m):"""
+    + _READ_ROTATION
+    + """
+        p = PAIRS(r, zero_last, lock)
+        ys[i], xs[i] = p[0], p[1]
+        ys[SOA_BLOCK + i], xs[SOA_BLOCK + i] = p[2], p[3]
+        ys[2 * SOA_BLOCK + i], xs[2 * SOA_BLOCK + i] = p[4], p[5]
+    for j in range(3 * SOA_BLOCK):
+        ts[j] = _ops_atan2(ys[j], xs[j])
+    for i in range(m):
+        e = FINISH((ts[i], ts[SOA_BLOCK + i], ts[2 * SOA_BLOCK + i]))FINISH_MORE"""
+    + _ANGLES_WRITE
+    + """
+    return nb
+"""
+)
 
 
 #: Loops over flat C-order arrays of quaternions, transforms and points, in blocks of
@@ -431,38 +493,51 @@ def flat(name: str, block: str) -> tuple[str, str]:
     return loop, inner
 
 
-def blocked(name: str, block: str) -> tuple[str, str, str]:
-    """The signatures and bodies of the blocked loop ``name`` of :data:`BLOCKED` and of
-    its blocks (called ``block`` for 3x3 rotations and ``block + "_h"`` for 4x4
-    transforms; forceinline): the floats of the params converted with ``F``, the blocks
-    threaded with ``prange``.
+def blocked(name: str, block: str) -> tuple[str, dict[str, str]]:
+    """The signature and body of the blocked loop ``name`` of :data:`BLOCKED` (or
+    :data:`STAGED`) and those of the functions it calls, by name: its blocks (``block``
+    for 3x3 rotations and ``block + "_h"`` for 4x4 transforms; forceinline) and, for
+    :data:`STAGED`, their chunks (``+ "_c"``); the floats of the params converted with
+    ``F``, the blocks threaded with ``prange``.
 
     The two blocks differ in the type of their flag ``nb`` only: ``bool`` for 3x3 input,
     ``int64`` for 4x4 (measured, float32 and float64: a 3x3 loop runs up to 2x faster
     with a ``bool``, where an ``int64`` is the loop's widest type and halves float32's
     vector lanes; a 4x4 loop, which reads every 16th entry, up to 3x slower with it)."""
-    params, outs, flags, body = BLOCKED[name]
+    params, outs, flags, body = BLOCKED[name] if name in BLOCKED else STAGED[name]
     floats = [p for p in params.split(", ") if p in _FLOATS]
     slices = "".join(f"\n    {o} = {o}[s * {k} : (s + m) * {k}]" for o, k in outs)
     inner = f"""(a, {params}, s, m, hom):
     stride = 16 if hom else 9
     a = a[s * stride : (s + m) * stride]{slices}
-    nb = FLAG
+    nb = FLAG"""
+    funcs = {}
+    if name in BLOCKED:
+        inner += f"""
     for i in range(m):{_READ_ROTATION}{body}
     return nb
 """
+    else:
+        rest = params.split(", ", 1)[1]  # after out
+        chunk = f"(a, out, {rest}, m, hom, ys, xs, ts):" + _STAGED_CHUNK.replace(
+            "FINISH_MORE", body
+        )
+        for suffix, flag in (("", "False"), ("_h", "0")):
+            funcs[f"{block}{suffix}_c"] = chunk.replace("FLAG", flag)
+        inner += _STAGED_BLOCK.replace("PARAMS", rest)
+    funcs[block] = inner.replace("FLAG", "False").replace("CHUNK", f"{block}_c")
+    funcs[f"{block}_h"] = inner.replace("FLAG", "0").replace("CHUNK", f"{block}_h_c")
     conv = ", ".join(floats) + " = " + ", ".join(f"F({p})" for p in floats)
     call = f"(a, {params}, s, m, "
     loop = (
         f"""(a, n, {params}):
     {conv}
-    hom = a.shape[0] == 16 * n
     bad = 0
     for blk in prange((n + BLOCK - 1) // BLOCK):
         s = blk * BLOCK
         m = min(BLOCK, n - s)
         nb = 0
-        if hom:
+        if a.shape[0] == 16 * n:
 """
         + _flagged(f"nb = {block}_h{call}True)", flags, "            ")
         + "        else:\n"
@@ -471,7 +546,7 @@ def blocked(name: str, block: str) -> tuple[str, str, str]:
     return bad
 """
     )
-    return loop, inner.replace("FLAG", "False"), inner.replace("FLAG", "0")
+    return loop, funcs
 
 
 #: The loops: signature and body (the ``def name_s`` is added by :func:`source`). Each

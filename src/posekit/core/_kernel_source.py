@@ -33,6 +33,7 @@ from ._kernel_loops import (
     MATRIX,
     MATRIX_BLOCK,
     SOA_BLOCK,
+    STAGED,
     blocked,
     flat,
 )
@@ -92,7 +93,6 @@ def _formulas() -> list[Any]:
         quaternions._rotate,
         poses.single_rotation_ok,
         euler._zyz_entries,
-        euler._zyz_angles,
         euler.zyz_flip,
         lie._parts,
         lie._vmul,
@@ -151,7 +151,7 @@ def source(float_type: str) -> str:
     for f, name, bind in _bound():
         _copy(f, name, done, consts, bind=bind)
     for seq, p in plans().items():
-        for method in ("matrix", "extract"):
+        for method in ("matrix", "pairs", "finish"):
             f = getattr(type(p), method)
             _copy(f, f"{method}_{seq}", done, consts, p, vector=method == "matrix")
     head = [
@@ -169,14 +169,14 @@ def source(float_type: str) -> str:
         done[name] = f"@{_INLINE}\ndef {name}{body}"
     bodies = dict(LOOPS)
     blocks = []
-    names = [k for k in BLOCKED if not k.startswith("ang")] + [f"ang_{seq}" for seq in plans()]
-    for name in names:
-        spec = name if name in BLOCKED or not name.startswith("ang") else "ang"
-        loop, inner, inner_h = blocked(spec, f"{name}_block")
+    for name in [*BLOCKED, *(f"ang_{seq}" for seq in plans())]:
+        spec = name if name in BLOCKED or name in STAGED else "ang"
+        loop, funcs = blocked(spec, f"{name}_block")
         bodies[name] = loop
-        for suffix, text in (("", inner), ("_h", inner_h)):
-            body = text.replace("PLAN", f"extract_{name[4:]}")
-            blocks.append(f"@{_INLINE}\ndef {name}_block{suffix}{body}")
+        seq = name[4:]
+        for fname, text in funcs.items():  # the chunks before the blocks that call them
+            body = text.replace("PAIRS", f"pairs_{seq}").replace("FINISH", f"finish_{seq}")
+            blocks.append(f"@{_INLINE}\ndef {fname}{body}")
     for name in FLAT:
         loop, inner = flat(name, f"{name}_block")
         bodies[name] = loop

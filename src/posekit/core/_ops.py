@@ -45,21 +45,19 @@ def _rint_scalar(a: float) -> float:
     return float(round(a))  # ties to even, as np.rint
 
 
-def _polar_scalar(y: float, x: float, tol: float) -> tuple[float, float, float, float]:
+def _polar_scalar(y: float, x: float, tol: float) -> tuple[float, float, float, float, float]:
     n = math.hypot(x, y)
     if n <= tol:
-        return n, 0.0, 1.0, 0.0
-    a = math.atan2(y, x)
-    return n, (PI if a <= -PI else a), x / n, y / n
+        return n, 1.0, 0.0, 0.0, 1.0
+    return n, x / n, y / n, y, x
 
 
-def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any]:
+def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any, Any]:
     n = np.hypot(x, y)
     small = n <= tol
     safe = np.where(small, 1.0, n)
-    a = np.where(small, 0.0, np.arctan2(y, x))
-    a = np.where(a <= -PI, PI, a)
-    return n, a, np.where(small, 1.0, x / safe), np.where(small, 0.0, y / safe)
+    c, s = np.where(small, 1.0, x / safe), np.where(small, 0.0, y / safe)
+    return n, c, s, np.where(small, 0.0, y), np.where(small, 1.0, x)
 
 
 class ScalarOps:
@@ -67,8 +65,10 @@ class ScalarOps:
 
     Besides the elementary functions (``fmod`` exact, ``rint`` rounding ties to even):
     ``wrap(a)`` maps an angle in (-3π, 3π] into
-    (-π, π]; ``polar(y, x, tol)`` gives ``(r, θ, cos θ, sin θ)`` of the point (x, y) with
-    θ in (-π, π], and ``(r, 0, 1, 0)`` where ``r <= tol``.
+    (-π, π]; ``polar(y, x, tol)`` gives ``(r, cos θ, sin θ, y', x')`` of the point
+    (x, y) at angle θ, with ``θ = atan2(y', x')`` (the point itself: its angle is left
+    to the caller, which may compute it later, with other angles), and
+    ``(r, 1, 0, 0, 1)`` where ``r <= tol`` (θ = 0).
     """
 
     atan2 = staticmethod(math.atan2)

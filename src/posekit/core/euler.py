@@ -94,28 +94,51 @@ def xyz_entries(c1: Any, s1: Any, c2: Any, s2: Any, c3: Any, s3: Any) -> tuple[A
     )
 
 
-def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
-    """Angles of ``Rz(a) Ry(b) Rz(c)``, b in [0, pi]; at lock a = 0 (or c = 0)."""
+def _zyz_pairs(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, ...]:
+    """The pairs ``(y, x)`` whose ``atan2`` are the angles ``a, b, c`` of
+    ``Rz(a) Ry(b) Rz(c)`` (flat: ``ya, xa, yb, xb, yc, xc``), b in [0, pi]; at lock a = 0
+    (or c = 0)."""
     r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
     if not zero_last:
-        sb, a, ca, sa = xp.polar(r23, r13, tol)
-        c = xp.wrap(xp.atan2(ca * r21 - sa * r11, ca * r22 - sa * r12))
-    else:
-        sb, c, cc, sc = xp.polar(r32, -r31, tol)
-        a = xp.wrap(xp.atan2(-(sc * r11 + cc * r12), sc * r21 + cc * r22))
-    return a, xp.atan2(sb, r33), c
+        sb, ca, sa, y, x = xp.polar(r23, r13, tol)
+        return y, x, sb, r33, ca * r21 - sa * r11, ca * r22 - sa * r12
+    sb, cc, sc, y, x = xp.polar(r32, -r31, tol)
+    return -(sc * r11 + cc * r12), sc * r21 + cc * r22, sb, r33, y, x
+
+
+def xyz_pairs(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, ...]:
+    """The pairs ``(y, x)`` whose ``atan2`` are the angles ``a, b, c`` of
+    ``Rx(a) Ry(b) Rz(c)`` (flat, as :func:`_zyz_pairs`), b in [-pi/2, pi/2]; at lock a = 0
+    (or c = 0)."""
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
+    if not zero_last:
+        cb, ca, sa, y, x = xp.polar(-r23, r33, tol)
+        return y, x, r13, cb, ca * r21 + sa * r31, ca * r22 + sa * r32
+    cb, cc, sc, y, x = xp.polar(-r12, r11, tol)
+    return sc * r31 + cc * r32, sc * r21 + cc * r22, r13, cb, y, x
+
+
+def atan2s(p: tuple[Any, ...], xp: Ops) -> tuple[Any, Any, Any]:
+    """The ``atan2`` of the three pairs ``p`` (flat: ``y0, x0, y1, x1, y2, x2``)."""
+    return xp.atan2(p[0], p[1]), xp.atan2(p[2], p[3]), xp.atan2(p[4], p[5])
+
+
+def wrapped(t: tuple[Any, Any, Any], xp: Ops) -> tuple[Any, Any, Any]:
+    """The angles from the ``atan2`` ``t`` of their pairs: the outer two in (-pi, pi] (an
+    ``atan2`` of -pi becomes pi), the middle one as it is."""
+    return xp.wrap(t[0]), t[1], xp.wrap(t[2])
+
+
+def _zyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+    """Angles of ``Rz(a) Ry(b) Rz(c)``, b in [0, pi]; at lock a = 0 (or c = 0)."""
+    ya, xa, yb, xb, yc, xc = _zyz_pairs(r, zero_last, tol, xp)
+    return xp.wrap(xp.atan2(ya, xa)), xp.atan2(yb, xb), xp.wrap(xp.atan2(yc, xc))
 
 
 def xyz_angles(r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
     """Angles of ``Rx(a) Ry(b) Rz(c)``, b in [-pi/2, pi/2]; at lock a = 0 (or c = 0)."""
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = r
-    if not zero_last:
-        cb, a, ca, sa = xp.polar(-r23, r33, tol)
-        c = xp.wrap(xp.atan2(ca * r21 + sa * r31, ca * r22 + sa * r32))
-    else:
-        cb, c, cc, sc = xp.polar(-r12, r11, tol)
-        a = xp.wrap(xp.atan2(sc * r31 + cc * r32, sc * r21 + cc * r22))
-    return a, xp.atan2(r13, cb), c
+    ya, xa, yb, xb, yc, xc = xyz_pairs(r, zero_last, tol, xp)
+    return xp.wrap(xp.atan2(ya, xa)), xp.atan2(yb, xb), xp.wrap(xp.atan2(yc, xc))
 
 
 # -- reduction of any sequence to a canonical one -------------------------------------
@@ -140,7 +163,7 @@ class _Plan:
             write[src] = (idx, sign)
         self.write = tuple(write)
         self.entries = _zyz_entries if self.proper else xyz_entries
-        self.angles = _zyz_angles if self.proper else xyz_angles
+        self.pairs_of = _zyz_pairs if self.proper else xyz_pairs
 
     def matrix(self, a: Any, b: Any, c: Any, xp: Ops) -> tuple[Any, ...]:
         if self.third < 0:
@@ -150,13 +173,23 @@ class _Plan:
             return e
         return tuple(e[i] if s > 0 else -e[i] for i, s in self.write)
 
-    def extract(self, r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+    def pairs(self, r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, ...]:
+        """The pairs whose ``atan2`` give the angles (:meth:`finish`), flat."""
         if not self.identity:
             r = [r[i] if s > 0 else -r[i] for i, s in self.read]
-        a, b, c = self.angles(r, zero_last, tol, xp)
+        return self.pairs_of(r, zero_last, tol, xp)
+
+    def finish(self, t: tuple[Any, Any, Any], xp: Ops) -> tuple[Any, Any, Any]:
+        """The angles from the ``atan2`` ``t`` of the :meth:`pairs`."""
+        a, b, c = wrapped(t, xp)
         if self.third < 0:
             c = xp.wrap(0.0 - c)
         return a, b, c
+
+    def extract(self, r: Any, zero_last: bool, tol: float, xp: Ops) -> tuple[Any, Any, Any]:
+        """The angles of the rotation with entries ``r``; at lock the first (or, with
+        ``zero_last``, the last) is 0."""
+        return self.finish(atan2s(self.pairs(r, zero_last, tol, xp), xp), xp)
 
 
 @cache
