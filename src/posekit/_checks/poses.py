@@ -291,6 +291,21 @@ def check_se3(X: FloatArray) -> None:
     )
 
 
+#: How far from skew-symmetric a so(3) matrix may be, relative to its largest entry (at
+#: least 1): float64, float32.
+SKEW_TOL = {np.dtype(np.float64): 1e-10, np.dtype(np.float32): 1e-5}
+
+
+def single_skew_ok(s: list[float]) -> bool:
+    """Whether the nine entries ``s`` (row-major, finite floats) of one matrix are those of
+    a skew-symmetric one to within :data:`SKEW_TOL` (float64): :func:`check_skew`'s test,
+    on floats (the fast paths' check)."""
+    s11, s12, s13, s21, s22, s23, s31, s32, s33 = s
+    asym = max(abs(s11 + s11), abs(s12 + s21), abs(s13 + s31))
+    asym = max(asym, abs(s22 + s22), abs(s23 + s32), abs(s33 + s33))
+    return asym <= 1e-10 * max(1.0, max(map(abs, s)))
+
+
 def check_skew(S: FloatArray, name: str) -> None:
     tol = 1e-5 if S.dtype == np.float32 else 1e-10
     asym = np.abs(S + np.swapaxes(S, -1, -2)).max(axis=(-2, -1))

@@ -13,11 +13,13 @@ import math
 import sys
 from collections.abc import Callable, Sequence
 from operator import mul
+from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
 from .._checks import FloatArray, ForeignArray, as_real, fast_floats, raise_where
+from .._checks.poses import ATOL64, single_rotation_ok
 from . import _kernels
 
 if TYPE_CHECKING:
@@ -60,31 +62,30 @@ def _polar_array(y: Any, x: Any, tol: float) -> tuple[Any, Any, Any, Any, Any]:
     return n, c, s, np.where(small, 0.0, y), np.where(small, 1.0, x)
 
 
-class ScalarOps:
-    """Operations on Python floats, for the single-pose fast path.
+def _where_scalar(cond: Any, a: Any, b: Any) -> Any:
+    return a if cond else b
 
-    Besides the elementary functions (``fmod`` exact, ``rint`` rounding ties to even):
-    ``wrap(a)`` maps an angle in (-3π, 3π] into
-    (-π, π]; ``polar(y, x, tol)`` gives ``(r, cos θ, sin θ, y', x')`` of the point
-    (x, y) at angle θ, with ``θ = atan2(y', x')`` (the point itself: its angle is left
-    to the caller, which may compute it later, with other angles), and
-    ``(r, 1, 0, 0, 1)`` where ``r <= tol`` (θ = 0).
-    """
 
-    atan2 = staticmethod(math.atan2)
-    hypot = staticmethod(math.hypot)
-    sqrt = staticmethod(math.sqrt)
-    cos = staticmethod(math.cos)
-    sin = staticmethod(math.sin)
-    fmod = staticmethod(math.fmod)
-    rint = staticmethod(_rint_scalar)
-
-    wrap = staticmethod(_wrap_scalar)
-    polar = staticmethod(_polar_scalar)
-
-    @staticmethod
-    def where(cond: Any, a: Any, b: Any) -> Any:
-        return a if cond else b
+#: Operations on Python floats, for the single-pose fast path: a namespace of plain
+#: functions (a class of static methods would cost about 60 ns more a call of a math
+#: builtin, which the fast paths feel). Besides the elementary functions (``fmod`` exact,
+#: ``rint`` rounding ties to even): ``wrap(a)`` maps an angle in (-3π, 3π] into (-π, π];
+#: ``polar(y, x, tol)`` gives ``(r, cos θ, sin θ, y', x')`` of the point (x, y) at angle θ,
+#: with ``θ = atan2(y', x')`` (the point itself: its angle is left to the caller, which may
+#: compute it later, with other angles), and ``(r, 1, 0, 0, 1)`` where ``r <= tol``
+#: (θ = 0); ``where(cond, a, b)`` is ``a if cond else b``.
+ScalarOps = SimpleNamespace(
+    atan2=math.atan2,
+    hypot=math.hypot,
+    sqrt=math.sqrt,
+    cos=math.cos,
+    sin=math.sin,
+    fmod=math.fmod,
+    rint=_rint_scalar,
+    wrap=_wrap_scalar,
+    polar=_polar_scalar,
+    where=_where_scalar,
+)
 
 
 class ArrayOps:
@@ -139,12 +140,17 @@ def entries(m: FloatArray, n: int = 3) -> list[Any]:
     return [m[..., i, j] for i in range(n) for j in range(n)]
 
 
-def single_entries(m: object) -> list[float] | None:
-    """The nine rotation entries of a single float64 3x3 or 4x4 array, else None.
+def fast_entries(m: object, check: object, atol: object) -> list[float] | None:
+    """The nine rotation entries of a single float64 3x3 or 4x4 array, if the single-pose
+    fast path may take them, else None.
 
-    This is the gate of the fast path: it returns None for anything it does not handle
-    cheaply (other types, dtypes, shapes, non-finite entries), and the caller then takes
-    the validated batched path.
+    This is the gate of the fast path: the entries come back when they are finite and
+    ``check`` is False, or ``check`` is True and they make a rotation to within ``atol``
+    (default :data:`~posekit._checks.poses.ATOL64`). Anything it does not handle cheaply
+    (other types, dtypes, shapes, non-finite entries, a failed test, a ``check`` that is
+    not a bool, a bad ``atol``) gives None, and the caller takes the validated batched
+    path, which says what is wrong. The rotation test needs no finiteness test of its own:
+    a NaN or infinite entry fails the norm test of its column.
     """
     if type(m) is not np.ndarray or m.dtype is not F64:
         return None
@@ -155,12 +161,20 @@ def single_entries(m: object) -> list[float] | None:
         t = m.ravel().tolist()
         if not math.isfinite(sum(t)):
             return None
-        return [t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]]
+        r = [t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]]
     else:
         return None
-    if not math.isfinite(sum(r)):
+    if atol is None:
+        tol = ATOL64
+    elif type(atol) is float and 0.0 <= atol < math.inf:
+        tol = atol
+    else:
         return None
-    return r
+    if check is True:
+        return r if single_rotation_ok(r, tol) else None
+    if check is False and math.isfinite(sum(r)):
+        return r
+    return None
 
 
 def single_vector(v: object, n: int) -> list[float] | None:
@@ -177,6 +191,18 @@ def single_vector(v: object, n: int) -> list[float] | None:
         e = f
     else:
         return None
+    if not math.isfinite(sum(e)):
+        return None
+    return e
+
+
+def single_entries(m: object, n: int) -> list[float] | None:
+    """The ``n * n`` entries, row-major, of a single finite float64 ``(n, n)`` ndarray, else
+    None (the gate of the matrix-input fast paths; anything else takes the validated
+    path)."""
+    if type(m) is not np.ndarray or m.dtype is not F64 or m.shape != (n, n):
+        return None
+    e: list[float] = m.ravel().tolist()
     if not math.isfinite(sum(e)):
         return None
     return e

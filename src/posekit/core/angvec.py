@@ -37,13 +37,13 @@ from ._ops import (
     any_args,
     blockwise,
     cols,
+    fast_entries,
     generic_in,
     scaled,
-    single_entries,
     single_vector,
     stack_last,
 )
-from .euler import fast_ok, matrix_out
+from .euler import matrix_out
 from .quaternions import generic_shepperd, shepperd, shepperd_single
 from .rotations import generic_rotation_in
 
@@ -242,8 +242,8 @@ def tr2angvec(
     >>> float(theta), n
     (0.5, array([0., 1., 0.]))
     """
-    r = single_entries(R)
-    if type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
+    r = fast_entries(R, check, atol) if type(unit) is str and unit == "rad" else None
+    if r is not None:
         w, x, y, z = shepperd_single(r)
         n2 = x * x + y * y + z * z
         if n2 >= 1e-280:

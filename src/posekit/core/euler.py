@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import TYPE_CHECKING, Any, TypeGuard
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,7 +42,7 @@ from .._checks import (
     three,
     unit_factor,
 )
-from .._checks.poses import ATOL64, check_entries, default_atol, single_rotation_ok
+from .._checks.poses import check_entries, default_atol
 from . import _kernels
 from ._ops import (
     F64,
@@ -54,8 +54,8 @@ from ._ops import (
     assemble,
     blockwise,
     entries,
+    fast_entries,
     generic_in,
-    single_entries,
     stack_last,
 )
 from .rotations import generic_rotation_in, hom_entries
@@ -264,26 +264,6 @@ def angles_out(
     return stack_last((a, b, c), batch, dtype)
 
 
-def fast_ok(r: list[float] | None, check: object, atol: object) -> TypeGuard[list[float]]:
-    """Whether a fast path may read the single matrix's entries ``r``: they are there, and
-    ``check`` is False or they make a rotation to within ``atol`` (default ``ATOL64``).
-
-    Anything else (a failed check, a ``check`` that is not a bool, a bad ``atol``) is left
-    to the validated path, which says what is wrong.
-    """
-    if r is None:
-        return False
-    if atol is None:
-        tol = ATOL64
-    elif type(atol) is float and 0.0 <= atol < math.inf:
-        tol = atol
-    else:
-        return False
-    if check is True:
-        return single_rotation_ok(r, tol)
-    return check is False
-
-
 _WHAT = {3: "a rotation matrix", 4: "a rigid transform with a rotation part"}
 
 
@@ -297,8 +277,8 @@ def rotation_in(
     read here, so on a blocked batch inside the same block); a ``ValueError`` names
     ``name`` and the batch index otherwise.
     """
-    r = single_entries(R)
-    if fast_ok(r, check, atol):
+    r = fast_entries(R, check, atol)
+    if r is not None:
         return r, None, np.float64, ScalarOps
     checked = boolean(check, "check")
     full = as_real(R, name)
@@ -506,9 +486,10 @@ def tr2eul(
     >>> pk.tr2eul(pk.eul2r(0.1, -0.2, 0.3))  # (-π + 0.1, 0.2, -π + 0.3)
     array([-3.04159265,  0.2       , -2.84159265])
     """
-    r = single_entries(R)
-    if flip is False and type(unit) is str and unit == "rad" and fast_ok(r, check, atol):
-        return np.array(_zyz_angles(r, False, TOL64, ScalarOps))
+    if flip is False and type(unit) is str and unit == "rad":
+        r = fast_entries(R, check, atol)
+        if r is not None:
+            return np.array(_zyz_angles(r, False, TOL64, ScalarOps))
     return _tr2eul(R, boolean(flip, "flip"), unit, check, atol)
 
 

@@ -47,6 +47,7 @@ from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_wh
 from .._checks.poses import (
     check_skew,
     fast_check_bottom_rows,
+    single_skew_ok,
 )
 from . import _kernels
 from ._ops import (
@@ -63,6 +64,7 @@ from ._ops import (
     other,
     row_norms,
     scaled,
+    single_entries,
     single_vector,
     stack_last,
     unit_rows,
@@ -77,6 +79,7 @@ from .rotations import (
     skew,
     skew_entries,
     skewa,
+    skewa_entries,
     tol_text,
 )
 
@@ -217,6 +220,12 @@ def _tangent(x: object) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
         e = single_vector(x, n)
         if e is not None:
             return e, None, np.float64, ScalarOps
+    s = single_entries(x, 3)
+    if s is not None and single_skew_ok(s):
+        return [s[7], s[2], s[3]], None, np.float64, ScalarOps
+    s = single_entries(x, 4)
+    if s is not None and s[12:] == [0.0] * 4 and single_skew_ok(s[:3] + s[4:7] + s[8:11]):
+        return [s[3], s[7], s[11], s[9], s[2], s[4]], None, np.float64, ScalarOps
     a = as_real(x, "x")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
         check_skew(a, "x")
@@ -447,8 +456,12 @@ def trlog(
             fast_check_bottom_rows(a, batch, atol)
         t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
         v = _vmul(w, t, -0.5, _d(theta, xp))
+        if batch is None and not twist:
+            return assemble(skewa_entries(*v, *w), None, 4, dtype)
         xi = stack_last((*v, *w), batch, dtype)
         return xi if twist else skewa(xi)
+    if batch is None and not twist:
+        return assemble(skew_entries(*w), None, 3, dtype)
     om = stack_last(w, batch, dtype)
     return om if twist else skew(om)
 

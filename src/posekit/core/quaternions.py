@@ -34,16 +34,16 @@ from ._ops import (
     assemble,
     blockwise,
     cols,
+    fast_entries,
     generic_in,
     lazy,
     other,
     same_batch,
     scaled,
-    single_entries,
     single_vector,
     stack_last,
 )
-from .euler import fast_ok, rotation_in
+from .euler import rotation_in
 from .rotations import generic_rotation_in, hom_entries
 
 if TYPE_CHECKING:
@@ -298,8 +298,8 @@ def r2q(R: object, *, check: bool = True, atol: float | None = None) -> FloatArr
     >>> pk.r2q(pk.rotz(90, unit="deg"))
     array([0.70710678, 0.        , 0.        , 0.70710678])
     """
-    r = single_entries(R)
-    if fast_ok(r, check, atol):
+    r = fast_entries(R, check, atol)
+    if r is not None:
         return np.array(shepperd_single(r))
     return _r2q(R, check, atol)
 
@@ -377,8 +377,8 @@ def shepperd(
 ) -> tuple[Any, tuple[int, ...] | None, Any]:
     """Quaternion components of ``R`` as floats (single) or arrays (batch), batch, dtype;
     ``check`` and ``atol`` as for :func:`r2q`."""
-    r = single_entries(R)
-    if fast_ok(r, check, atol):
+    r = fast_entries(R, check, atol)
+    if r is not None:
         return shepperd_single(r), None, np.float64
     r, batch, dtype, _ = rotation_in(R, name, check, atol)
     q = _shepperd_batch(r, batch or (), dtype)

@@ -35,6 +35,7 @@ from .._checks.poses import (
 )
 from . import _kernels
 from ._ops import (
+    F64,
     LAZY,
     ArrayOps,
     any_args,
@@ -45,6 +46,8 @@ from ._ops import (
     generic_in,
     lazy,
     other,
+    single_entries,
+    single_vector,
     stack_last,
     tracing,
 )
@@ -216,6 +219,16 @@ def skew_entries(x: Any, y: Any, z: Any) -> tuple[Any, ...]:
     return (0.0, -z, y, z, 0.0, -x, -y, x, 0.0)
 
 
+def vex_entries(s: list[Any]) -> tuple[Any, Any, Any]:
+    """The vector of the skew-symmetric part of the matrix of entries ``s`` (row-major)."""
+    return 0.5 * (s[7] - s[5]), 0.5 * (s[2] - s[6]), 0.5 * (s[3] - s[1])
+
+
+def skewa_entries(v1: Any, v2: Any, v3: Any, w1: Any, w2: Any, w3: Any) -> tuple[Any, ...]:
+    """The sixteen entries of the se(3) matrix of the twist ``(v, ω)``."""
+    return (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
+
+
 def _x_skew(xp: Any, v: object) -> Any:
     a, ops = generic_in(v, xp, "v", (3,))
     return ops.out(ops.assemble(skew_entries(*cols(a, 3)), 3), 2)
@@ -223,16 +236,7 @@ def _x_skew(xp: Any, v: object) -> Any:
 
 def _x_vex(xp: Any, S: object) -> Any:
     a, ops = generic_in(S, xp, "S", (3, 3))
-    return ops.out(
-        ops.stack(
-            [
-                0.5 * (a[..., 2, 1] - a[..., 1, 2]),
-                0.5 * (a[..., 0, 2] - a[..., 2, 0]),
-                0.5 * (a[..., 1, 0] - a[..., 0, 1]),
-            ]
-        ),
-        1,
-    )
+    return ops.out(ops.stack(list(vex_entries(entries(a)))), 1)
 
 
 @blockwise((1,), generic=_x_skew)
@@ -257,9 +261,11 @@ def skew(v: object) -> FloatArray:
            [ 3.,  0., -1.],
            [-2.,  1.,  0.]])
     """
+    e = single_vector(v, 3)
+    if e is not None:
+        return assemble(skew_entries(*e), None, 3, F64)
     a = as_shaped(v, "v", (3,))
-    x, y, z = a[..., 0], a[..., 1], a[..., 2]
-    return assemble((0.0, -z, y, z, 0.0, -x, -y, x, 0.0), a.shape[:-1], 3, a.dtype)
+    return assemble(skew_entries(*cols(a, 3)), a.shape[:-1], 3, a.dtype)
 
 
 @blockwise((2,), generic=_x_vex)
@@ -284,23 +290,16 @@ def vex(S: object) -> FloatArray:
     >>> pk.vex(pk.skew([1, 2, 3]))
     array([1., 2., 3.])
     """
+    e = single_entries(S, 3)
+    if e is not None:
+        return stack_last(vex_entries(e), None, F64)
     a = as_shaped(S, "S", (3, 3))
-    return stack_last(
-        (
-            0.5 * (a[..., 2, 1] - a[..., 1, 2]),
-            0.5 * (a[..., 0, 2] - a[..., 2, 0]),
-            0.5 * (a[..., 1, 0] - a[..., 0, 1]),
-        ),
-        a.shape[:-2],
-        a.dtype,
-    )
+    return stack_last(vex_entries(entries(a)), a.shape[:-2], a.dtype)
 
 
 def _x_skewa(xp: Any, x: object) -> Any:
     a, ops = generic_in(x, xp, "x", (6,))
-    v1, v2, v3, w1, w2, w3 = cols(a, 6)
-    e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
-    return ops.out(ops.assemble(e, 4), 2)
+    return ops.out(ops.assemble(skewa_entries(*cols(a, 6)), 4), 2)
 
 
 def _x_vexa(xp: Any, X: object) -> Any:
@@ -334,10 +333,11 @@ def skewa(x: object) -> FloatArray:
         if xp is LAZY:
             return lazy(skewa, x)
         return _x_skewa(xp, x)
+    e = single_vector(x, 6)
+    if e is not None:
+        return assemble(skewa_entries(*e), None, 4, F64)
     a = as_shaped(x, "x", (6,))
-    v1, v2, v3, w1, w2, w3 = (a[..., k] for k in range(6))
-    e = (0.0, -w3, w2, v1, w3, 0.0, -w1, v2, -w2, w1, 0.0, v3, 0.0, 0.0, 0.0, 0.0)
-    return assemble(e, a.shape[:-1], 4, a.dtype)
+    return assemble(skewa_entries(*cols(a, 6)), a.shape[:-1], 4, a.dtype)
 
 
 def vexa(X: object) -> FloatArray:
@@ -361,6 +361,9 @@ def vexa(X: object) -> FloatArray:
         if xp is LAZY:
             return lazy(vexa, X)
         return _x_vexa(xp, X)
+    e = single_entries(X, 4)
+    if e is not None:
+        return stack_last((e[3], e[7], e[11], *vex_entries(e[:3] + e[4:7] + e[8:11])), None, F64)
     a = as_shaped(X, "X", (4, 4))
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 

@@ -19,13 +19,12 @@ import numpy as np
 
 from .._checks import FloatArray, unit_factor
 from . import _kernels
-from ._ops import ScalarOps, any_args, blockwise, single_entries
+from ._ops import ScalarOps, any_args, blockwise, fast_entries
 from .euler import (
     TOL64,
     XYZ,
     angles_in,
     angles_out,
-    fast_ok,
     lock_tol,
     matrix_out,
     order_choice,
@@ -189,8 +188,8 @@ def tr2rpy(
     """
     xyz = order_choice(order)
     if xyz and type(unit) is str and unit == "rad":
-        r = single_entries(R)
-        if fast_ok(r, check, atol):
+        r = fast_entries(R, check, atol)
+        if r is not None:
             return np.array(xyz_angles(r, False, TOL64, ScalarOps))
     return _tr2rpy(R, xyz, unit, check, atol)
 
