@@ -236,14 +236,23 @@ def check_poses(a: FloatArray, name: str, atol: object = None) -> None:
         check_rotations(a, name, tol)
 
 
-def single_pose_ok(e: list[float]) -> bool:
+def single_pose_ok(e: list[float], tol: float = ATOL64) -> bool:
     """Whether the 9 (3x3) or 16 (4x4) entries of one matrix are a rotation or a rigid
-    transform to the default float64 tolerance (the fast paths' :func:`check_poses`)."""
+    transform to within ``tol`` (the fast paths' :func:`check_poses`, and
+    :func:`~posekit.ishom`'s test): False for a NaN or infinite entry."""
     if len(e) == 9:
-        return single_rotation_ok(e, ATOL64)
+        return single_rotation_ok(e, tol)
     r = [e[0], e[1], e[2], e[4], e[5], e[6], e[8], e[9], e[10]]
-    bottom = max(abs(e[12]), abs(e[13]), abs(e[14]), abs(e[15] - 1.0))
-    return bottom <= ATOL64 and single_rotation_ok(r, ATOL64)
+    return (
+        abs(e[12]) <= tol
+        and abs(e[13]) <= tol
+        and abs(e[14]) <= tol
+        and abs(e[15] - 1.0) <= tol
+        and math.isfinite(e[3])
+        and math.isfinite(e[7])
+        and math.isfinite(e[11])
+        and single_rotation_ok(r, tol)
+    )
 
 
 def fast_check_bottom_rows(a: FloatArray, batch: tuple[int, ...] | None, atol: object) -> None:

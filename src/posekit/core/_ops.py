@@ -243,6 +243,17 @@ def scaled(c: Sequence[Any], batch: tuple[int, ...] | None) -> tuple[list[Any], 
 _F = TypeVar("_F", bound=Callable[..., Any])
 
 
+def unit_single(c: list[float]) -> list[float] | None:
+    """The components of ``c / |c|`` for one vector of floats, scale-safe (as
+    :func:`unit_rows`, to the same bits), or None for a zero vector (the caller's validated
+    path then says so)."""
+    u, n2, _ = scaled(c, None)
+    if n2 == 0.0:
+        return None
+    n = math.sqrt(n2)
+    return [x / n for x in u]
+
+
 def unit_rows(v: FloatArray, name: str, noun: str = "vector") -> list[Any]:
     """The components of ``v / |v|`` for vectors ``(..., 3)``, scale-safe (:func:`scaled`).
 

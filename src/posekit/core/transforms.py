@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import FAST_SCALARS, FloatArray, as_real, as_shaped, broadcast_shapes, three
-from .._checks.poses import atol_value, default_atol
+from .._checks.poses import atol_value, default_atol, single_pose_ok
 from . import _kernels
 from ._ops import (
     LAZY,
@@ -542,6 +542,8 @@ def ishom(T: object, atol: float | None = None) -> Any:
         if xp is LAZY:
             return lazy(ishom, T, atol)
         return _x_ishom(xp, T, atol)
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        return single_pose_ok(T.ravel().tolist(), default_atol(T, atol))
     tol_opt = atol_value(atol)
     try:
         a = as_shaped(T, "T", (4, 4), finite=False)

@@ -13,12 +13,13 @@ construction
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, broadcast_shapes, raise_where
-from ._ops import blockwise, cols, generic_in, unit_rows
+from ._ops import F64, blockwise, cols, generic_in, single_vector, unit_rows, unit_single
 from .euler import matrix_out
 
 if TYPE_CHECKING:
@@ -34,24 +35,43 @@ def _cross(u: Any, v: Any) -> tuple[Any, Any, Any]:
     return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
 
 
+def _normal(ou: Any, ah: Any) -> tuple[Any, Any, Any]:
+    """``o × â`` made orthogonal to ``â`` (rounding removed), not yet normalised."""
+    n = _cross(ou, ah)
+    d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]  # rounding; removed for orthogonality
+    return (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
+
+
+def _frame(ah: Any, n: Any, nn: Any) -> tuple[Any, ...]:
+    """The entries of ``R = [n o' â]``, from ``n`` before its normalisation by ``nn``."""
+    n = (n[0] / nn, n[1] / nn, n[2] / nn)
+    op = _cross(ah, n)
+    return (n[0], op[0], ah[0], n[1], op[1], ah[1], n[2], op[2], ah[2])
+
+
+_PARALLEL = (
+    f"o and a: expected non-parallel vectors, got vectors parallel to within {PARALLEL_TOL:g} rad"
+)
+
+
 def _oa(o: object, a: object, hom: bool) -> FloatArray:
+    so, sa = single_vector(o, 3), single_vector(a, 3)
+    if so is not None and sa is not None:
+        uo, ua = unit_single(so), unit_single(sa)
+        if uo is not None and ua is not None:
+            n = _normal(uo, ua)
+            nn = math.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+            if nn <= PARALLEL_TOL:
+                raise ValueError(_PARALLEL)
+            return matrix_out(_frame(ua, n, nn), None, F64, hom)
     ov = as_shaped(o, "o", (3,))
     av = as_shaped(a, "a", (3,))
     batch = broadcast_shapes(ov.shape[:-1], av.shape[:-1], ("o", "a"))
     ou, ah = unit_rows(ov, "o"), unit_rows(av, "a")
-    n = _cross(ou, ah)
-    d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]  # rounding; removed for orthogonality
-    n = (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
+    n = _normal(ou, ah)
     nn = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
-    raise_where(
-        nn <= PARALLEL_TOL,
-        f"o and a: expected non-parallel vectors, got vectors parallel to within "
-        f"{PARALLEL_TOL:g} rad",
-    )
-    n = (n[0] / nn, n[1] / nn, n[2] / nn)
-    op = _cross(ah, n)
-    e = (n[0], op[0], ah[0], n[1], op[1], ah[1], n[2], op[2], ah[2])
-    return matrix_out(e, batch, np.result_type(ov, av), hom)
+    raise_where(nn <= PARALLEL_TOL, _PARALLEL)
+    return matrix_out(_frame(ah, n, nn), batch, np.result_type(ov, av), hom)
 
 
 def _x_unit(ops: GenericOps, c: list[Any], name: str) -> list[Any]:
@@ -65,20 +85,12 @@ def _x_oa(xp: Any, o: object, a: object, hom: bool = False) -> Any:
     av, o2 = generic_in(a, xp, "a", (3,))
     ops.merge(o2)
     ou, ah = _x_unit(ops, cols(ov, 3), "o"), _x_unit(ops, cols(av, 3), "a")
-    n = _cross(ou, ah)
-    d = n[0] * ah[0] + n[1] * ah[1] + n[2] * ah[2]
-    n = (n[0] - d * ah[0], n[1] - d * ah[1], n[2] - d * ah[2])
+    n = _normal(ou, ah)
     n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2]
     parallel = n2 <= PARALLEL_TOL * PARALLEL_TOL
-    ops.refuse(
-        parallel,
-        f"o and a: expected non-parallel vectors, got vectors parallel to within "
-        f"{PARALLEL_TOL:g} rad",
-    )
+    ops.refuse(parallel, _PARALLEL)
     nn = ops.sqrt(ops.where(parallel, 1.0, n2))
-    n = (n[0] / nn, n[1] / nn, n[2] / nn)
-    op = _cross(ah, n)
-    return ops.matrix((n[0], op[0], ah[0], n[1], op[1], ah[1], n[2], op[2], ah[2]), hom)
+    return ops.matrix(_frame(ah, n, nn), hom)
 
 
 def _x_oa2r(xp: Any, o: object, a: object) -> Any:
