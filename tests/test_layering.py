@@ -83,6 +83,7 @@ THIRD_PARTY_OK = {
     "math",
     "functools",
     "contextlib",  # loaded by NumPy already
+    "types",  # loaded by NumPy (and functools) already
     "operator",
     "sys",
 }

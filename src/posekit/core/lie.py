@@ -51,6 +51,7 @@ from .._checks.poses import (
 )
 from . import _kernels
 from ._ops import (
+    F64,
     LAZY,
     ArrayOps,
     Ops,
@@ -521,66 +522,88 @@ def tr2adjoint(T: object) -> FloatArray:
     return out
 
 
-def _so3_jac(w: FloatArray, left: bool, inv: bool) -> FloatArray:
-    u, r, m, theta = _rotvec([w[..., k] for k in range(3)], w.shape[:-1])
+def _so3_jac(
+    w: list[Any], batch: tuple[int, ...] | None, dtype: Any, xp: Ops, left: bool, inv: bool
+) -> FloatArray:
+    u, r, m, theta = _rotvec(w, batch)
     if inv:
-        a, b = (-0.5 if left else 0.5) * m, _d(theta, ArrayOps, r, m)
+        a, b = (-0.5 if left else 0.5) * m, _d(theta, xp, r, m)
     else:
-        b1, b = _abc(_parts(theta, r, ArrayOps), m, ArrayOps, True)[2:]
+        b1, b = _abc(_parts(theta, r, xp), m, xp, True)[2:]
         a = b1 if left else -b1
-    return assemble(rodrigues(a, b, *u), w.shape[:-1], 3, w.dtype)
+    return assemble(rodrigues(a, b, *u), batch, 3, dtype)
 
 
-def _q_matrix(rho: FloatArray, phi: FloatArray) -> FloatArray:
+def _q_matrix(
+    rho: list[Any], phi: list[Any], batch: tuple[int, ...] | None, dtype: Any, xp: Ops
+) -> FloatArray:
     """Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian.
 
     ``Q = ρx/2 + C (φxρx + ρxφx + φxρxφx) + C3 (φxφxρx + ρxφxφx - 3 φxρxφx)
     + C4 (φxρxφxφx + φxφxρxφx)`` with ``C3 = (1/2 - B)/θ²`` and ``C4 = (3C - B)/(2θ²)``,
     evaluated for ``φ = m u`` with each coefficient times the power of m it meets.
     """
-    u, r, m, theta = _rotvec([phi[..., k] for k in range(3)], phi.shape[:-1])
+    u, r, m, theta = _rotvec(phi, batch)
     # Q has cubes of φ: make u a unit vector wherever |φ|³ times its coefficient could
     # overflow (beyond the range of scaled's squares)
-    f = np.where(theta > _CUBE_SAFE.get(phi.dtype, 1e60), r, 1.0)
+    f = xp.where(theta > _CUBE_SAFE.get(dtype, 1e60), r, 1.0)
     u, m, r = [x / f for x in u], m * f, r / f
-    small, ts, rs, t2, s, h = _parts(theta, r, ArrayOps)
+    small, ts, rs, t2, s, h = _parts(theta, r, xp)
     hh = 2.0 * h * h
     one_s = (ts - s) / ts  # C θ²
-    c1 = np.where(small, _series(t2, _C) * m, one_s / ts / rs)
-    ms = np.where(small, m, 1.0)  # m where its powers are used; no overflow elsewhere
-    c2 = np.where(small, _series(t2, _C) * (ms * ms), one_s / (rs * rs))
-    c3 = np.where(small, _series(t2, _C3) * (ms * ms), (0.5 - hh / ts / ts) / (rs * rs))
-    c4 = np.where(
+    c1 = xp.where(small, _series(t2, _C) * m, one_s / ts / rs)
+    ms = xp.where(small, m, 1.0)  # m where its powers are used; no overflow elsewhere
+    c2 = xp.where(small, _series(t2, _C) * (ms * ms), one_s / (rs * rs))
+    c3 = xp.where(small, _series(t2, _C3) * (ms * ms), (0.5 - hh / ts / ts) / (rs * rs))
+    c4 = xp.where(
         small, _series(t2, _C4) * (ms * ms * ms), (3.0 * one_s - hh) / ts / (2.0 * rs * rs * rs)
     )
-    P, Rh = skew(np.stack(u, axis=-1)), skew(rho)
+    if batch is not None:  # the coefficients act on the batch's matrices
+        c1, c2, c3, c4 = (c[..., None, None] for c in (c1, c2, c3, c4))
+    P, Rh = skew(stack_last(u, batch, dtype)), skew(stack_last(rho, batch, dtype))
     PR, RP = P @ Rh, Rh @ P
     PRP = P @ RP
-    k = (..., None, None)
     return (
         0.5 * Rh
-        + c1[k] * (PR + RP)
-        + c2[k] * PRP
-        + c3[k] * (P @ PR + RP @ P - 3.0 * PRP)
-        + c4[k] * (PRP @ P + P @ PRP)
+        + c1 * (PR + RP)
+        + c2 * PRP
+        + c3 * (P @ PR + RP @ P - 3.0 * PRP)
+        + c4 * (PRP @ P + P @ PRP)
     )
+
+
+def _jac_of(
+    c: list[Any], batch: tuple[int, ...] | None, dtype: Any, xp: Ops, left: bool, inv: bool
+) -> FloatArray:
+    """The Jacobian of the rotation vector or twist of components ``c``."""
+    if len(c) == 3:
+        return _so3_jac(c, batch, dtype, xp, left, inv)
+    rho, phi = (c[:3], c[3:]) if left else ([-e for e in c[:3]], [-e for e in c[3:]])
+    J = _so3_jac(phi, batch, dtype, xp, True, inv)
+    Q = _q_matrix(rho, phi, batch, dtype, xp)
+    out = np.zeros((*(batch or ()), 6, 6), dtype=dtype)
+    out[..., :3, :3] = J
+    out[..., 3:, 3:] = J
+    out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+    return out
 
 
 def _jac(x: object, left: bool, inv: bool) -> FloatArray:
-    a = as_real(x, "x")
-    if a.ndim < 1 or a.shape[-1] not in (3, 6):
-        raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        if a.shape[-1] == 3:
-            out = _so3_jac(a, left, inv)
-        else:
-            rho, phi = (a[..., :3], a[..., 3:]) if left else (-a[..., :3], -a[..., 3:])
-            J = _so3_jac(phi, True, inv)
-            Q = _q_matrix(rho, phi)
-            out = np.zeros((*a.shape[:-1], 6, 6), dtype=a.dtype)
-            out[..., :3, :3] = J
-            out[..., 3:, 3:] = J
-            out[..., :3, 3:] = -(J @ Q @ J) if inv else Q
+        out = None
+        for n in (3, 6):
+            c = single_vector(x, n)
+            if c is not None:
+                try:  # floats raise where arrays warn: the array path then decides
+                    out = _jac_of(c, None, F64, ScalarOps, left, inv)
+                except (ZeroDivisionError, OverflowError):
+                    out = None
+        if out is None:
+            a = as_real(x, "x")
+            if a.ndim < 1 or a.shape[-1] not in (3, 6):
+                raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")
+            comps = [a[..., k] for k in range(a.shape[-1])]
+            out = _jac_of(comps, a.shape[:-1], a.dtype, ArrayOps, left, inv)
     if inv:
         raise_where(~np.isfinite(out).all(axis=(-2, -1)), _SINGULAR)
     return out
