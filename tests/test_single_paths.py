@@ -105,6 +105,12 @@ def _twists() -> list[list[float]]:
     return [[1.0, -2.0, 3.0, *v] for v in w] + [[1e300, 0.0, 0.0, *v] for v in w[:5]]
 
 
+def _quaternions() -> list[list[float]]:
+    q = pk.r2q(pk.rpy2r(0.1, 0.2, 0.3)).tolist()
+    near = [[1.0 + e, 0.0, 0.0, 0.0] for e in (1e-9, 1.9e-6, 2.1e-6, -1e-5, 0.1)]
+    return [q, [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [-1.0, 0.0, 0.0, 0.0], *near]
+
+
 #: name -> (function of one input, the inputs)
 CASES = {
     "skew": (pk.skew, _rotvecs()),
@@ -130,6 +136,8 @@ CASES = {
     "r2q": (pk.r2q, _rotations() + _transforms()),
     "r2q-unchecked": (lambda R: pk.r2q(R, check=False), _rotations()),
     "tr2angvec": (lambda R: _angvec(*pk.tr2angvec(R)), _rotations()),
+    "UnitQuaternion": (lambda q: pk.UnitQuaternion(q).A, _quaternions()),
+    "UnitQuaternion-atol": (lambda q: pk.UnitQuaternion(q, atol=1e-3).A, _quaternions()),
 }
 
 

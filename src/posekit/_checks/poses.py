@@ -329,6 +329,16 @@ def check_unit(q: FloatArray, norms: Any, atol: float | None, name: str = "q") -
     """Raise ``ValueError``, saying by how much, unless every ``| |q| - 1 | <= atol``
     (``norms``: ``|q|``, by :func:`~posekit.qnorm`)."""
     tol = default_atol(q, atol)
+    if type(norms) is float or np.ndim(norms) == 0:  # one quaternion: the same tests on a float
+        f = float(norms)
+        if f == 0.0:
+            raise ValueError(f"{name}: expected a unit quaternion, got a zero one")
+        if abs(f - 1.0) > tol:
+            raise ValueError(
+                f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
+                f"{f:.6g}; normalise explicitly with Quaternion(q).unit()"
+            )
+        return
     n = np.asarray(norms)
     if np.any(n == 0.0):
         raise ValueError(
