@@ -176,3 +176,19 @@ def test_single_is_the_array_path(name: str, i: int) -> None:
 @pytest.mark.parametrize("atol", [None, 1e-3, 0.5, 1e-12])
 def test_ishom_single_is_the_array_path(T: np.ndarray, atol: float | None) -> None:
     assert pk.ishom(T, atol) is bool(pk.ishom(T[None], atol)[0])
+
+
+def _slerp_inputs() -> list[tuple[list[float], list[float], float]]:
+    qs = _quaternions()[:4] + np.random.default_rng(5).normal(size=(3, 4)).tolist()
+    qs.append([np.cos(1e-9), np.sin(1e-9), 0.0, 0.0])
+    return [(a, b, t) for a in qs[:4] for b in qs for t in (0.0, 0.3, 1.0, -0.5)]
+
+
+@pytest.mark.parametrize("case", _slerp_inputs(), ids=range(len(_slerp_inputs())))
+def test_qslerp_single_is_the_array_path(case: tuple[list[float], list[float], float]) -> None:
+    a, b, t = case
+    got, err = _outcome(lambda x: pk.qslerp(x[0], x[1], t), np.array([a, b]))
+    want, want_err = _outcome(lambda x: pk.qslerp(x[None, 0], x[None, 1], t)[0], np.array([a, b]))
+    assert err == want_err
+    if got is not None:
+        assert got.tobytes() == want.tobytes(), f"{got} != {want}"

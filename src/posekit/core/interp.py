@@ -21,6 +21,7 @@ broadcasting
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from operator import mul
 from typing import TYPE_CHECKING, Any
 
@@ -36,9 +37,12 @@ from ._ops import (
     Ops,
     ScalarOps,
     assemble,
+    cols,
     generic_in,
     lazy,
     other,
+    single_vector,
+    stack_last,
 )
 from .quaternions import (
     generic_shepperd,
@@ -46,6 +50,7 @@ from .quaternions import (
     r2q,
     r_entries,
     shepperd_single,
+    unit_components,
     unit_quaternion,
     x_quat,
 )
@@ -58,10 +63,6 @@ __all__ = ["qslerp", "trinterp"]
 
 #: Below this angle between q0 and q1 the slerp weights are (1 - s, s) to rounding.
 _LINEAR = 1e-8
-
-
-def _norm(a: Any) -> Any:
-    return np.sqrt(np.einsum("...i,...i->...", a, a))
 
 
 def _weights(omega: Any, t: Any, xp: Ops) -> tuple[Any, Any]:
@@ -109,10 +110,17 @@ def _safe_norm(ops: GenericOps, n2: Any) -> Any:
     return ops.where(pos, ops.sqrt(ops.where(pos, n2, 1.0)), 0.0)
 
 
-def slerp_components(a: list[Any], b: list[Any], t: Any, ops: Ops, shortest: bool) -> list[Any]:
-    """:func:`qslerp` on quaternion components, the one formula of the generic path and of
-    :func:`trinterp`'s single pose (on :class:`ScalarOps`; ``shortest=False`` needs the
-    ``refuse`` of :class:`GenericOps`)."""
+def slerp_components(
+    a: list[Any],
+    b: list[Any],
+    t: Any,
+    ops: Ops,
+    shortest: bool,
+    refuse: Callable[[Any, str], None] | None = None,
+) -> list[Any]:
+    """:func:`qslerp` on quaternion components, the one formula of its NumPy, generic and
+    single-pose paths and of :func:`trinterp`'s single pose. ``shortest=False`` needs
+    ``refuse(bad, message)`` (default ``ops.refuse``, :class:`GenericOps`')."""
     if shortest:
         sign = ops.where(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0, -1.0, 1.0)
         b = [sign * e for e in b]
@@ -120,7 +128,7 @@ def slerp_components(a: list[Any], b: list[Any], t: Any, ops: Ops, shortest: boo
     dp = _safe_norm(ops, sum((x + y) * (x + y) for x, y in zip(a, b, strict=True)))
     omega = 2.0 * ops.atan2(dm, dp)
     if not shortest:
-        ops.refuse(
+        (refuse or ops.refuse)(
             omega >= PI, "q0 and q1: antipodal with shortest=False, the path is undetermined"
         )
     w0, w1 = _weights(omega, t, ops)
@@ -181,22 +189,17 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
         if xp is LAZY:
             return lazy(qslerp, q0, q1, s, shortest)
         return _x_qslerp(xp, q0, q1, s, shortest)
+    e0, e1, f = single_vector(q0, 4), single_vector(q1, 4), fast_float(s)
+    if e0 is not None and e1 is not None and f is not None and math.isfinite(f) and shortest:
+        a1, b1 = unit_components(e0, None, F64, "q0"), unit_components(e1, None, F64, "q1")
+        return np.array(slerp_components(a1, b1, f, ScalarOps, True))
     a = unit_quaternion(q0, "q0")
     b = unit_quaternion(q1, "q1")
     t = as_real(s, "s")
     batch = broadcast_shapes(a.shape[:-1], b.shape[:-1], ("q0", "q1"))
     batch = broadcast_shapes(t.shape, batch, ("s", "the poses"))
-    if shortest:
-        b = np.where((np.einsum("...i,...i->...", a, b) < 0.0)[..., None], -b, b)
-    omega = 2.0 * np.arctan2(_norm(a - b), _norm(a + b))
-    if not shortest:
-        raise_where(
-            omega >= np.pi,
-            "q0 and q1: antipodal with shortest=False, the path is undetermined",
-        )
-    w0, w1 = _weights(omega, t, ArrayOps)
-    out = w0[..., None] * a + w1[..., None] * b
-    return np.broadcast_to(out, (*batch, 4)).copy()
+    c = slerp_components(cols(a, 4), cols(b, 4), t, ArrayOps, bool(shortest), raise_where)
+    return np.broadcast_to(stack_last(c, batch, np.result_type(*c)), (*batch, 4)).copy()
 
 
 def _x_pose(xp: Any, T: object, name: str) -> tuple[list[Any], GenericOps, Any]:

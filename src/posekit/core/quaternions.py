@@ -552,9 +552,11 @@ def qunit(q: object) -> FloatArray:
     return unit_quaternion(q, "q")
 
 
-def unit_quaternion(q: object, name: str) -> FloatArray:
-    """:func:`qunit` with errors that name the argument ``name``."""
-    c, batch, dtype = quat_in(q, name)
+def unit_components(
+    c: list[Any], batch: tuple[int, ...] | None, dtype: Any, name: str
+) -> list[Any]:
+    """The components of :func:`unit_quaternion` from those of ``q`` (floats for ``batch``
+    None, else arrays)."""
     (w, x, y, z), n2, _ = scaled(c, batch)
     _nonzero(n2, batch, name)
     # a quaternion already unit to rounding is returned as it is: qunit is idempotent
@@ -564,7 +566,13 @@ def unit_quaternion(q: object, name: str) -> FloatArray:
     else:
         tol = 4.0 * float(np.finfo(dtype).eps)
         s = np.where(np.abs(n2 - 1.0) <= tol, 1.0, 1.0 / np.sqrt(n2))
-    return stack_last((w * s, x * s, y * s, z * s), batch, dtype)
+    return [w * s, x * s, y * s, z * s]
+
+
+def unit_quaternion(q: object, name: str) -> FloatArray:
+    """:func:`qunit` with errors that name the argument ``name``."""
+    c, batch, dtype = quat_in(q, name)
+    return stack_last(unit_components(c, batch, dtype, name), batch, dtype)
 
 
 def _x_qinv(xp: Any, q: object) -> Any:
