@@ -138,6 +138,9 @@ CASES = {
     "tr2angvec": (lambda R: _angvec(*pk.tr2angvec(R)), _rotations()),
     "UnitQuaternion": (lambda q: pk.UnitQuaternion(q).A, _quaternions()),
     "UnitQuaternion-atol": (lambda q: pk.UnitQuaternion(q, atol=1e-3).A, _quaternions()),
+    "SE3": (lambda T: pk.SE3(T).A, _transforms()),
+    "SE3-atol": (lambda T: pk.SE3(T, atol=1e-6).A, _transforms()),
+    "SO3": (lambda R: pk.SO3(R).A, _rotations()),
 }
 
 
