@@ -423,6 +423,7 @@ def _qqmul() -> Case:
 def cases() -> list[Case]:
     """Every single-pose case, in table order."""
     from .cases_se3 import se3_cases
+    from .cases_single_tools import cases as tool_cases
 
     return [
         _rotx(),
@@ -436,4 +437,5 @@ def cases() -> list[Case]:
         _q2r(),
         _qqmul(),
         *se3_cases(),
+        *tool_cases(),
     ]

@@ -55,6 +55,10 @@ _GENERATORS: dict[str, Callable[[np.random.Generator, tuple[int, ...]], Any]] = 
     "v": _unit_rows,
     "xi": _twists,
     "s": lambda rng, s: 0.3,
+    "w": lambda rng, s: _unit_rows(rng, s) * rng.uniform(0.1, PI - 0.1, size=(*s, 1)),
+    "S": lambda rng, s: pk.skew(_unit_rows(rng, s) * rng.uniform(0.1, PI - 0.1, size=(*s, 1))),
+    "o": lambda rng, s: rng.normal(size=(*s, 3)),
+    "a": lambda rng, s: rng.normal(size=(*s, 3)),
 }
 
 
