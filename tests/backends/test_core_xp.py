@@ -253,6 +253,17 @@ def test_batch_equals_loop(xp: Any, case: str) -> None:
             np.testing.assert_array_equal(one, whole[i])
 
 
+def test_qmean_of_one_rotation_is_itself(xp: Any) -> None:
+    """As on NumPy (tests/test_average.py): eigh's eigenvector carries a few eps, the power
+    step after it about one."""
+    q = pk.rand_q(np.random.default_rng(12), (40,))
+    q = np.where(q[:, :1] < 0.0, -q, q).astype(xp.np_dtype)
+    eps = float(np.finfo(xp.np_dtype).eps)
+    for one in q:
+        got = xp.numpy(xp.call(pk.qmean, xp.asarray(one[None])))
+        np.testing.assert_allclose(got, one, atol=2 * eps, rtol=0)
+
+
 def test_round_trips(xp: Any) -> None:
     R = xp.asarray(_rotations())
     tol = 1e-5 if xp.np_dtype == np.float32 else 1e-14

@@ -104,7 +104,10 @@ def _x_qmean_of(ops: GenericOps, u: Any, weights: object, axis: object) -> tuple
         "q: the mean is not unique (the rotations are spread symmetrically, e.g. two "
         "rotations 180 degrees apart)",
     )
-    m = vecs[..., :, 3]
+    # the power step of _markley: M m / |M m| (eigh leaves a few eps; its gradient is the
+    # eigenvector's, m being a fixed point of the step)
+    m = xp.sum(M * vecs[..., None, :, 3], axis=-1)
+    m = m / xp.sqrt(xp.sum(m * m, axis=-1, keepdims=True))
     return ops.where(m[..., :1] < 0.0, -m, m), w, axes
 
 
