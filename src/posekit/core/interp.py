@@ -199,7 +199,7 @@ def qslerp(q0: object, q1: object, s: object, shortest: bool = True) -> FloatArr
     batch = broadcast_shapes(a.shape[:-1], b.shape[:-1], ("q0", "q1"))
     batch = broadcast_shapes(t.shape, batch, ("s", "the poses"))
     c = slerp_components(cols(a, 4), cols(b, 4), t, ArrayOps, bool(shortest), raise_where)
-    return np.broadcast_to(stack_last(c, batch, np.result_type(*c)), (*batch, 4)).copy()
+    return np.broadcast_to(stack_last(c, batch, np.result_type(a, b, t)), (*batch, 4)).copy()
 
 
 def _x_pose(xp: Any, T: object, name: str) -> tuple[list[Any], GenericOps, Any]:
