@@ -8,115 +8,88 @@ convention. Microseconds per call.
 
 from __future__ import annotations
 
-from functools import partial
-
-import numpy as np
+from typing import Any
 
 from . import inputs as ins
-from .peers import bound, resolve
-from .registry import Case, Inputs, Timed, Variant, same, same_quaternion, to_array
+from .peers import bound
+from .registry import Case, Variant, same, same_quaternion, to_array
+from .variants import sm_array
 
 V = Variant
 SMB = "spatialmath.base"
 PR = "pytransform3d.rotations"
 
 
-def _pr_slerp(x: Inputs) -> Timed:
-    f = resolve(f"{PR}:quaternion_slerp")
-    return partial(f, x["q1"], x["q2"], x["s"], shortest_path=True)
-
-
-def _sm_unit_quaternion(x: Inputs) -> Timed:
-    return partial(resolve("spatialmath:UnitQuaternion"), x["q"])
-
-
-def _quaternion_array(r: object) -> np.ndarray:
-    return np.asarray(getattr(r, "A", r), dtype=float)
+def _case(name: str, title: str, keys: tuple[str, ...], error: Any, *variants: V) -> Case:
+    """A single-pose case of the group without a math floor."""
+    return Case(name, title, "single", "other", ins.make(*keys), error, variants)
 
 
 def cases() -> list[Case]:
     """The cases of this module, in table order."""
+    q12s = ("q1", "q2", "s")
     return [
-        Case(
+        _case(
             "skew",
             "skew(v)",
-            "single",
-            "other",
-            ins.make("v"),
+            ("v",),
             same,
-            (
-                V("posekit", "skew(v)", bound("posekit:skew", "v")),
-                V(SMB, "skew(v)", bound(f"{SMB}:skew", "v")),
-                V(
-                    "pytransform3d",
-                    "cross_product_matrix(v)",
-                    bound(f"{PR}:cross_product_matrix", "v"),
-                ),
-            ),
+            V("posekit", "skew(v)", bound("posekit:skew", "v")),
+            V(SMB, "skew(v)", bound(f"{SMB}:skew", "v")),
+            V("pytransform3d", "cross_product_matrix(v)", bound(f"{PR}:cross_product_matrix", "v")),
         ),
-        Case(
+        _case(
             "oa2r",
             "oa2r(o, a)",
-            "single",
-            "other",
-            ins.make("o", "a"),
+            ("o", "a"),
             same,
-            (
-                V("posekit", "oa2r(o, a)", bound("posekit:oa2r", "o", "a")),
-                V(SMB, "oa2r(o, a)", bound(f"{SMB}:oa2r", "o", "a")),
-            ),
+            V("posekit", "oa2r(o, a)", bound("posekit:oa2r", "o", "a")),
+            V(SMB, "oa2r(o, a)", bound(f"{SMB}:oa2r", "o", "a")),
         ),
-        Case(
+        _case(
             "trexp_so3",
             "trexp(S), S in so(3)",
-            "single",
-            "other",
-            ins.make("S"),
+            ("S",),
             same,
-            (
-                V("posekit", "trexp(S)", bound("posekit:trexp", "S")),
-                V(SMB, "trexp(S)", bound(f"{SMB}:trexp", "S")),
-            ),
+            V("posekit", "trexp(S)", bound("posekit:trexp", "S")),
+            V(SMB, "trexp(S)", bound(f"{SMB}:trexp", "S")),
         ),
-        Case(
+        _case(
             "trjacl",
             "trjacl(ω), SO(3)",
-            "single",
-            "other",
-            ins.make("w"),
+            ("w",),
             same,
-            (
-                V("posekit", "trjacl(ω)", bound("posekit:trjacl", "w")),
-                V("pytransform3d", "left_jacobian_SO3(ω)", bound(f"{PR}:left_jacobian_SO3", "w")),
-            ),
+            V("posekit", "trjacl(ω)", bound("posekit:trjacl", "w")),
+            V("pytransform3d", "left_jacobian_SO3(ω)", bound(f"{PR}:left_jacobian_SO3", "w")),
         ),
-        Case(
+        _case(
             "qslerp",
             "qslerp(q1, q2, s)",
-            "single",
-            "other",
-            ins.make("q1", "q2", "s"),
+            q12s,
             same_quaternion,
-            (
-                V("posekit", "qslerp(q1, q2, s)", bound("posekit:qslerp", "q1", "q2", "s")),
-                V(
-                    SMB,
-                    "qslerp(q1, q2, s, shortest=True)",
-                    bound(f"{SMB}:qslerp", "q1", "q2", "s", shortest=True),
-                ),
-                V("pytransform3d", "quaternion_slerp(q1, q2, s, shortest_path=True)", _pr_slerp),
+            V("posekit", "qslerp(q1, q2, s)", bound("posekit:qslerp", *q12s)),
+            V(
+                SMB,
+                "qslerp(q1, q2, s, shortest=True)",
+                bound(f"{SMB}:qslerp", *q12s, shortest=True),
+            ),
+            V(
+                "pytransform3d",
+                "quaternion_slerp(q1, q2, s, shortest_path=True)",
+                bound(f"{PR}:quaternion_slerp", *q12s, shortest_path=True),
             ),
         ),
-        Case(
+        _case(
             "unit_quaternion",
             "UnitQuaternion(q)",
-            "single",
-            "other",
-            ins.make("q"),
+            ("q",),
             same_quaternion,
-            (
-                V("posekit", "UnitQuaternion(q)", bound("posekit:UnitQuaternion", "q"), to_array),
-                V("spatialmath", "UnitQuaternion(q)", _sm_unit_quaternion, _quaternion_array),
+            V("posekit", "UnitQuaternion(q)", bound("posekit:UnitQuaternion", "q"), to_array),
+            V(
+                "spatialmath",
+                "UnitQuaternion(q)",
+                bound("spatialmath:UnitQuaternion", "q"),
+                sm_array,
             ),
         ),
     ]

@@ -51,6 +51,17 @@ def atol_value(atol: object) -> float | None:
     return v
 
 
+def fast_tol(atol: object) -> float | None:
+    """The tolerance a single-pose fast path tests with: :data:`ATOL64` for None, ``atol``
+    for a float in [0, inf), else None (the validated path then checks ``atol`` and says
+    what is wrong)."""
+    if atol is None:
+        return ATOL64
+    if type(atol) is float and 0.0 <= atol < math.inf:
+        return atol
+    return None
+
+
 def default_atol(a: FloatArray, atol: object) -> float:
     """The validity tolerance: ``atol``, else 2e-6 (float64, :data:`ATOL64`) or 1e-4
     (float32).
@@ -105,6 +116,12 @@ def rotation_error(R: object, name: str = "R") -> tuple[Any, Any]:
     a = as_shaped(R, name, (3, 3), finite=False)
     with np.errstate(invalid="ignore", over="ignore"):
         return gram_det([a[..., i, j] for i in range(3) for j in range(3)], np.maximum, np.abs)
+
+
+def rotation_block(e: list[float]) -> list[float]:
+    """The nine entries of the upper-left 3x3 block of a 4x4 matrix's 16 entries ``e``
+    (row-major). A list display: three slices joined cost about 2.5 times as much."""
+    return [e[0], e[1], e[2], e[4], e[5], e[6], e[8], e[9], e[10]]
 
 
 def single_rotation_ok(r: list[float], tol: float) -> bool:
@@ -242,7 +259,7 @@ def single_pose_ok(e: list[float], tol: float = ATOL64) -> bool:
     :func:`~posekit.ishom`'s test): False for a NaN or infinite entry."""
     if len(e) == 9:
         return single_rotation_ok(e, tol)
-    r = [e[0], e[1], e[2], e[4], e[5], e[6], e[8], e[9], e[10]]
+    r = rotation_block(e)
     return (
         abs(e[12]) <= tol
         and abs(e[13]) <= tol
@@ -300,23 +317,23 @@ def check_se3(X: FloatArray) -> None:
     )
 
 
-#: How far from skew-symmetric a so(3) matrix may be, relative to its largest entry (at
+#: How far from skew-symmetric an so(3) matrix may be, relative to its largest entry (at
 #: least 1): float64, float32.
-SKEW_TOL = {np.dtype(np.float64): 1e-10, np.dtype(np.float32): 1e-5}
+SKEW_TOL64, SKEW_TOL32 = 1e-10, 1e-5
 
 
 def single_skew_ok(s: list[float]) -> bool:
     """Whether the nine entries ``s`` (row-major, finite floats) of one matrix are those of
-    a skew-symmetric one to within :data:`SKEW_TOL` (float64): :func:`check_skew`'s test,
+    a skew-symmetric one to within :data:`SKEW_TOL64`: :func:`check_skew`'s test,
     on floats (the fast paths' check)."""
     s11, s12, s13, s21, s22, s23, s31, s32, s33 = s
     asym = max(abs(s11 + s11), abs(s12 + s21), abs(s13 + s31))
     asym = max(asym, abs(s22 + s22), abs(s23 + s32), abs(s33 + s33))
-    return asym <= 1e-10 * max(1.0, max(map(abs, s)))
+    return asym <= SKEW_TOL64 * max(1.0, max(map(abs, s)))
 
 
 def check_skew(S: FloatArray, name: str) -> None:
-    tol = 1e-5 if S.dtype == np.float32 else 1e-10
+    tol = SKEW_TOL32 if S.dtype == np.float32 else SKEW_TOL64
     asym = np.abs(S + np.swapaxes(S, -1, -2)).max(axis=(-2, -1))
     raise_where(
         asym > tol * np.maximum(1.0, np.abs(S).max(axis=(-2, -1))),
@@ -332,22 +349,25 @@ def check_unit(q: FloatArray, norms: Any, atol: float | None, name: str = "q") -
     if type(norms) is float or np.ndim(norms) == 0:  # one quaternion: the same tests on a float
         f = float(norms)
         if f == 0.0:
-            raise ValueError(f"{name}: expected a unit quaternion, got a zero one")
+            raise _zero_quaternion(name, "")
         if abs(f - 1.0) > tol:
-            raise ValueError(
-                f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
-                f"{f:.6g}; normalise explicitly with Quaternion(q).unit()"
-            )
+            raise _not_unit(name, tol, f, "")
         return
     n = np.asarray(norms)
     if np.any(n == 0.0):
-        raise ValueError(
-            f"{name}: expected a unit quaternion, got a zero one{first_bad(n == 0.0)[1]}"
-        )
+        raise _zero_quaternion(name, first_bad(n == 0.0)[1])
     bad = np.abs(n - 1.0) > tol
     if np.any(bad):
         i, where = first_bad(bad)
-        raise ValueError(
-            f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
-            f"{float(n[i]):.6g}{where}; normalise explicitly with Quaternion(q).unit()"
-        )
+        raise _not_unit(name, tol, float(n[i]), where)
+
+
+def _zero_quaternion(name: str, where: str) -> ValueError:
+    return ValueError(f"{name}: expected a unit quaternion, got a zero one{where}")
+
+
+def _not_unit(name: str, tol: float, norm: float, where: str) -> ValueError:
+    return ValueError(
+        f"{name}: expected a unit quaternion (| |q| - 1 | <= {tol:g}), got |q| = "
+        f"{norm:.6g}{where}; normalise explicitly with Quaternion(q).unit()"
+    )

@@ -7,13 +7,12 @@ plotting); each class states its own layout and constructors.
 
 from __future__ import annotations
 
-import math
 from typing import Any, ClassVar, TypeVar, overload
 
 import numpy as np
 
 from .._checks import FloatArray, as_shaped, describe, shape_str
-from .._checks.poses import ATOL64, check_rotations, check_transforms, single_pose_ok
+from .._checks.poses import check_rotations, check_transforms, fast_tol, single_pose_ok
 from .._rotations import (
     POINTS,
     Rotations,
@@ -50,20 +49,15 @@ _ND = np.ndarray
 _CONVERT = "SO3(q), SE3(R, t), SE3(q, t), T.SO3(), R.UnitQuaternion(), T.UnitQuaternion()"
 
 
-#: The validations a single float64 pose may pass on floats (:func:`single_pose_ok`).
-_FAST_CHECKS = (check_rotations, check_transforms)
+#: The validation :func:`single_pose_ok` stands for, on floats, per matrix shape.
+_SINGLE_CHECK = {(3, 3): check_rotations, (4, 4): check_transforms}
 
 
 def _single_ok(x: FloatArray, atol: object) -> bool:
     """Whether one float64 rotation or transform passes its check to within ``atol`` (a
     False leaves it to the validation, which says why)."""
-    if atol is None:
-        tol = ATOL64
-    elif type(atol) is float and 0.0 <= atol < math.inf:
-        tol = atol
-    else:
-        return False
-    return single_pose_ok(x.ravel().tolist(), tol)
+    tol = fast_tol(atol)
+    return tol is not None and single_pose_ok(x.ravel().tolist(), tol)
 
 
 def matrix_data(
@@ -81,7 +75,7 @@ def matrix_data(
     if type(x) is np.ndarray and x.dtype is _F64:
         if not check and x.shape[-2:] == trail:
             return x.copy()
-        if x.shape == trail and validate in _FAST_CHECKS and _single_ok(x, atol):
+        if x.shape == trail and validate is _SINGLE_CHECK.get(trail) and _single_ok(x, atol):
             return x.copy()
     if isinstance(x, Batched):
         raise TypeError(

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 
 from .._checks import FloatArray, ForeignArray, as_real, fast_floats, raise_where
-from .._checks.poses import ATOL64, single_rotation_ok
+from .._checks.poses import fast_tol, rotation_block, single_rotation_ok
 from . import _kernels
 
 if TYPE_CHECKING:
@@ -161,14 +161,11 @@ def fast_entries(m: object, check: object, atol: object) -> list[float] | None:
         t = m.ravel().tolist()
         if not math.isfinite(sum(t)):
             return None
-        r = [t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]]
+        r = rotation_block(t)
     else:
         return None
-    if atol is None:
-        tol = ATOL64
-    elif type(atol) is float and 0.0 <= atol < math.inf:
-        tol = atol
-    else:
+    tol = fast_tol(atol)
+    if tol is None:
         return None
     if check is True:
         return r if single_rotation_ok(r, tol) else None
@@ -196,11 +193,14 @@ def single_vector(v: object, n: int) -> list[float] | None:
     return e
 
 
-def single_entries(m: object, n: int) -> list[float] | None:
-    """The ``n * n`` entries, row-major, of a single finite float64 ``(n, n)`` ndarray, else
-    None (the gate of the matrix-input fast paths; anything else takes the validated
-    path)."""
-    if type(m) is not np.ndarray or m.dtype is not F64 or m.shape != (n, n):
+def single_entries(m: object, *sizes: int) -> list[float] | None:
+    """The entries, row-major, of a single finite float64 ``(n, n)`` ndarray with ``n`` one
+    of ``sizes``, else None (the gate of the matrix-input fast paths; anything else takes
+    the validated path). The length of the list tells ``n``."""
+    if type(m) is not np.ndarray or m.dtype is not F64:
+        return None
+    shape = m.shape
+    if len(shape) != 2 or shape[0] != shape[1] or shape[0] not in sizes:
         return None
     e: list[float] = m.ravel().tolist()
     if not math.isfinite(sum(e)):

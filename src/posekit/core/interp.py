@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._checks import FloatArray, as_real, broadcast_shapes, fast_float, raise_where
-from .._checks.poses import check_poses, single_pose_ok
+from .._checks.poses import check_poses, rotation_block, single_pose_ok
 from ._ops import (
     F64,
     LAZY,
@@ -41,6 +41,7 @@ from ._ops import (
     generic_in,
     lazy,
     other,
+    single_entries,
     single_vector,
     stack_last,
 )
@@ -77,9 +78,12 @@ def _weights(omega: Any, t: Any, xp: Ops) -> tuple[Any, Any]:
 def _single(e0: list[float] | None, e1: list[float], n: int, t: float) -> FloatArray:
     """trinterp of one pair of float64 matrices (flat entries, ``n`` = 3 or 4; ``e0`` None
     for the identity) at one fraction, on Python floats."""
-    rot = (0, 1, 2, 4, 5, 6, 8, 9, 10) if n == 4 else tuple(range(9))
-    q0 = shepperd_single([e0[i] for i in rot]) if e0 is not None else [1.0, 0.0, 0.0, 0.0]
-    q1 = shepperd_single([e1[i] for i in rot])
+    q0 = (
+        [1.0, 0.0, 0.0, 0.0]
+        if e0 is None
+        else shepperd_single(rotation_block(e0) if n == 4 else e0)
+    )
+    q1 = shepperd_single(rotation_block(e1) if n == 4 else e1)
     q = slerp_components(q0, q1, t, ScalarOps, True)
     r = r_entries(q[0], q[1], q[2], q[3], 2.0 / sum(map(mul, q, q)))
     if n == 3:
@@ -87,15 +91,6 @@ def _single(e0: list[float] | None, e1: list[float], n: int, t: float) -> FloatA
     p0 = (e0[3], e0[7], e0[11]) if e0 is not None else (0.0, 0.0, 0.0)
     p = tuple((1.0 - t) * a + t * b for a, b in zip(p0, (e1[3], e1[7], e1[11]), strict=True))
     return assemble(hom_entries(r, p), None, 4, np.float64)
-
-
-def _flat(T: object) -> list[float] | None:
-    """The entries of a single finite float64 3x3 or 4x4 array, else None."""
-    if type(T) is np.ndarray and T.dtype is F64 and T.shape in ((3, 3), (4, 4)):
-        e: list[float] = T.ravel().tolist()
-        if math.isfinite(sum(e)):
-            return e
-    return None
 
 
 def _x_unit(xp: Any, q: object, name: str) -> tuple[list[Any], GenericOps]:
@@ -278,7 +273,8 @@ def trinterp(T0: object, T1: object, s: object = None) -> FloatArray:
     frac = fast_float(s if s is not None else T1)
     if frac is not None:
         one = s is None
-        e1, e0 = _flat(T0 if one else T1), None if one else _flat(T0)
+        e1 = single_entries(T0 if one else T1, 3, 4)
+        e0 = None if one else single_entries(T0, 3, 4)
         if (
             e1 is not None
             and (one or (e0 is not None and len(e0) == len(e1)))

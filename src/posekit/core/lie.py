@@ -47,6 +47,7 @@ from .._checks import FloatArray, as_real, as_shaped, broadcast_shapes, raise_wh
 from .._checks.poses import (
     check_skew,
     fast_check_bottom_rows,
+    rotation_block,
     single_skew_ok,
 )
 from . import _kernels
@@ -79,7 +80,6 @@ from .rotations import (
     hom_entries,
     skew,
     skew_entries,
-    skewa,
     skewa_entries,
     tol_text,
 )
@@ -217,15 +217,13 @@ def _vmul(w: Any, u: Any, b: Any, c: Any) -> tuple[Any, Any, Any]:
 
 def _tangent(x: object) -> tuple[Any, tuple[int, ...] | None, Any, Ops]:
     """Components of a rotation vector (3) or twist (6), from a vector or a matrix form."""
-    for n in (3, 6):
-        e = single_vector(x, n)
-        if e is not None:
-            return e, None, np.float64, ScalarOps
-    s = single_entries(x, 3)
-    if s is not None and single_skew_ok(s):
+    e = single_vector(x, 3) or single_vector(x, 6)
+    if e is not None:
+        return e, None, np.float64, ScalarOps
+    s = single_entries(x, 3, 4)
+    if s is not None and len(s) == 9 and single_skew_ok(s):
         return [s[7], s[2], s[3]], None, np.float64, ScalarOps
-    s = single_entries(x, 4)
-    if s is not None and s[12:] == [0.0] * 4 and single_skew_ok(s[:3] + s[4:7] + s[8:11]):
+    if s is not None and len(s) == 16 and s[12:] == [0.0] * 4 and single_skew_ok(rotation_block(s)):
         return [s[3], s[7], s[11], s[9], s[2], s[4]], None, np.float64, ScalarOps
     a = as_real(x, "x")
     if a.ndim >= 2 and a.shape[-2:] == (3, 3):
@@ -457,14 +455,12 @@ def trlog(
             fast_check_bottom_rows(a, batch, atol)
         t = a[:3, 3].tolist() if batch is None else [a[..., k, 3] for k in range(3)]
         v = _vmul(w, t, -0.5, _d(theta, xp))
-        if batch is None and not twist:
-            return assemble(skewa_entries(*v, *w), None, 4, dtype)
-        xi = stack_last((*v, *w), batch, dtype)
-        return xi if twist else skewa(xi)
-    if batch is None and not twist:
-        return assemble(skew_entries(*w), None, 3, dtype)
-    om = stack_last(w, batch, dtype)
-    return om if twist else skew(om)
+        if twist:
+            return stack_last((*v, *w), batch, dtype)
+        return assemble(skewa_entries(*v, *w), batch, 4, dtype)
+    if twist:
+        return stack_last(w, batch, dtype)
+    return assemble(skew_entries(*w), batch, 3, dtype)
 
 
 # -- adjoint and Jacobians ---------------------------------------------------------
@@ -560,7 +556,8 @@ def _q_matrix(
     )
     if batch is not None:  # the coefficients act on the batch's matrices
         c1, c2, c3, c4 = (c[..., None, None] for c in (c1, c2, c3, c4))
-    P, Rh = skew(stack_last(u, batch, dtype)), skew(stack_last(rho, batch, dtype))
+    P = assemble(skew_entries(*u), batch, 3, dtype)
+    Rh = assemble(skew_entries(*rho), batch, 3, dtype)
     PR, RP = P @ Rh, Rh @ P
     PRP = P @ RP
     return (
@@ -589,16 +586,13 @@ def _jac_of(
 
 
 def _jac(x: object, left: bool, inv: bool) -> FloatArray:
+    c = single_vector(x, 3) or single_vector(x, 6)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        out = None
-        for n in (3, 6):
-            c = single_vector(x, n)
-            if c is not None:
-                try:  # floats raise where arrays warn: the array path then decides
-                    out = _jac_of(c, None, F64, ScalarOps, left, inv)
-                except (ZeroDivisionError, OverflowError):
-                    out = None
-        if out is None:
+        # on floats no division meets a zero and no operation overflows into an exception
+        # (every divisor is a where-guarded radius or sin θ/2 ≠ 0, as on the array path)
+        if c is not None:
+            out = _jac_of(c, None, F64, ScalarOps, left, inv)
+        else:
             a = as_real(x, "x")
             if a.ndim < 1 or a.shape[-1] not in (3, 6):
                 raise ValueError(f"x: expected shape (..., 3) or (..., 6), got shape {a.shape}")

@@ -30,6 +30,7 @@ from .._checks.poses import (
     atol_value,
     default_atol,
     gram_det,
+    rotation_block,
     rotations_ok,
     single_rotation_ok,
 )
@@ -363,7 +364,7 @@ def vexa(X: object) -> FloatArray:
         return _x_vexa(xp, X)
     e = single_entries(X, 4)
     if e is not None:
-        return stack_last((e[3], e[7], e[11], *vex_entries(e[:3] + e[4:7] + e[8:11])), None, F64)
+        return stack_last((e[3], e[7], e[11], *vex_entries(rotation_block(e))), None, F64)
     a = as_shaped(X, "X", (4, 4))
     return np.concatenate((a[..., :3, 3], vex(a[..., :3, :3])), axis=-1)
 
